@@ -1,0 +1,124 @@
+#pragma once
+/// @file
+/// @brief The paper's bond: normal, shear and rotational springs (eq 1-5) with Timoshenko-beam
+/// stiffnesses (eq 9-12), bond stresses (eq 13-14) and breakage (section 2.2).
+
+#include <optional>
+
+#include "rockdem/bond/concepts.hpp"
+#include "rockdem/core/error.hpp"
+
+namespace rockdem::bond {
+
+/// @brief Geometry and stiffness of one bond between radii r_a and r_b (per unit thickness).
+struct beam_stiffness {
+  double length;     ///< L = r_a + r_b (eq 4), m
+  double diameter;   ///< D = 2 * 2 r_a r_b / (r_a + r_b) (eq 5), m
+  double area;       ///< A = D * 1, m^2/m
+  double inertia;    ///< I = D^3 / 12, m^4/m
+  double phi;        ///< shear-deformation parameter of eq 10
+  double kn;         ///< E A / L (eq 9), N/m/m
+  double ks;         ///< 12 E I / ((1 + phi) L^3) (eq 10), N/m/m
+  double ktheta;     ///< E I / L (eq 11), N m/m/rad
+};
+
+/// @brief Eq 4-5 and 9-12 for a bond between radii r_a, r_b of a particle material with Young's
+/// modulus E, Poisson's ratio nu and shear correction factor kappa (5/6 for a rectangle).
+constexpr beam_stiffness timoshenko_stiffness(double E, double nu, double kappa, double ra,
+                                              double rb) {
+  beam_stiffness s{};
+  s.length = ra + rb;
+  s.diameter = 2.0 * (2.0 * ra * rb / (ra + rb));
+  s.area = s.diameter;
+  s.inertia = s.diameter * s.diameter * s.diameter / 12.0;
+  const double G = E / (2.0 * (1.0 + nu));  // eq 12
+  const double L = s.length;
+  s.phi = 12.0 * E * s.inertia / (G * kappa * s.area * L * L);
+  s.kn = E * s.area / L;
+  s.ks = 12.0 * E * s.inertia / ((1.0 + s.phi) * L * L * L);
+  s.ktheta = E * s.inertia / L;
+  return s;
+}
+
+/// @brief The three-spring bond of Shimizu et al. (2010), section 2.1-2.2.
+///
+/// The normal spring is kept in total form, fn = -kn (d - d0) with d0 the distance at bonding:
+/// for a linear spring this equals the sum of eq 1's increments and cannot drift. The shear force
+/// and the moment are integrated in rate form (eq 2-3) and stored in the bond frame, so they
+/// turn with the bond.
+struct timoshenko_beam {
+  double youngs_modulus = 146.0e9;   ///< E_p, Pa (Table 2, Case 1)
+  double poissons_ratio = 0.2;       ///< nu_p (Table 2)
+  double tensile_strength = 60.0e6;  ///< sigma_c, Pa (Table 2)
+  double shear_strength = 245.0e6;   ///< tau_c, Pa (Table 2)
+  double shear_correction = 5.0 / 6.0;  ///< kappa of eq 10, rectangular section
+
+  static constexpr bool has_bonds = true;
+  static constexpr bool uses_rotation = true;
+
+  /// @brief Per-bond state: 48 bytes. k_theta = kn D^2 / 12 is derived, not stored.
+  struct state_type {
+    double kn = 0;        ///< eq 9
+    double ks = 0;        ///< eq 10
+    double diameter = 0;  ///< eq 5
+    double d0 = 0;        ///< centre distance when the bond formed, m
+    double fs = 0;        ///< shear spring force, N/m (eq 2 accumulated)
+    double m = 0;         ///< rotational spring moment, N m/m (eq 3 accumulated)
+  };
+
+  void validate() const {
+    require_positive("particle_youngs_modulus", youngs_modulus);
+    require_open("particle_poissons_ratio", poissons_ratio, -1.0, 0.5);
+    require_positive("bond_tensile_strength", tensile_strength);
+    require_positive("bond_shear_strength", shear_strength);
+    require_open("shear_correction_factor", shear_correction, 0.0, 1.0 + 1e-12);
+  }
+
+  state_type make_state(double ra, double rb, double d0) const {
+    const beam_stiffness k =
+        timoshenko_stiffness(youngs_modulus, poissons_ratio, shear_correction, ra, rb);
+    return {k.kn, k.ks, k.diameter, d0, 0.0, 0.0};
+  }
+
+  static double normal_stiffness(const state_type& s) { return s.kn; }
+  static double shear_stiffness(const state_type& s) { return s.ks; }
+  static double rotational_stiffness(const state_type& s) {
+    return s.kn * s.diameter * s.diameter / 12.0;  // E I / L = (E D / L) D^2 / 12
+  }
+
+  /// @brief One step of eq 1-3: the normal force from the total stretch, the shear force and the
+  /// moment from this step's relative motion.
+  static force update(state_type& s, const kinematics& k, double dt) {
+    s.fs -= s.ks * k.vs * dt;
+    s.m -= rotational_stiffness(s) * k.dw * dt;
+    return {-s.kn * (k.distance - s.d0), s.fs, s.m};
+  }
+
+  /// @brief Section 2.2: the bond breaks when the tensile stress reaches sigma_c (criterion 1) or
+  /// the shear stress reaches tau_c (criterion 2), with sigma = fn/D and tau = fs/D (eq 13-14,
+  /// spring forces only). The crack is classified by criteria 1-3; its energy is eq 15.
+  std::optional<crack> check_failure(const state_type& s, const force& f) const {
+    const double sigma = f.fn / s.diameter;
+    const double tau = f.fs / s.diameter;
+    const bool tension = sigma < 0.0 && -sigma >= tensile_strength;
+    const bool shear = std::abs(tau) >= shear_strength;
+    if (!tension && !shear) return std::nullopt;
+    crack c;
+    c.criterion = tension ? break_criterion::tension : break_criterion::shear;
+    c.mode = classify(sigma, tau);
+    c.sigma = sigma;
+    c.tau = tau;
+    c.energy = ae_energy(f.fn, f.fs, s.kn, s.ks);
+    return c;
+  }
+
+  /// @brief Elastic energy stored in the three springs at centre distance d, J/m.
+  static double strain_energy(const state_type& s, double d) {
+    const double fn = -s.kn * (d - s.d0);
+    return ae_energy(fn, s.fs, s.kn, s.ks) + s.m * s.m / (2.0 * rotational_stiffness(s));
+  }
+};
+
+static_assert(BondLaw<timoshenko_beam>);
+
+}  // namespace rockdem::bond

@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// @brief Particle data, structure of arrays, and the per-step loads the force passes produce.
+
+#include <cstddef>
+#include <vector>
+
+#include "rockdem/core/types.hpp"
+
+namespace rockdem {
+
+/// @brief Rotational degrees of freedom, present only when a law needs them.
+template <bool Rotational>
+struct rotation_fields {
+  std::vector<double> theta;        ///< rotation, rad
+  std::vector<double> omega;        ///< angular velocity, rad/s
+  std::vector<double> inv_inertia;  ///< 1 / I, 1/(kg m)
+  bool operator==(const rotation_fields&) const = default;
+};
+template <>
+struct rotation_fields<false> {
+  bool operator==(const rotation_fields&) const = default;
+};
+
+/// @brief Particles as a structure of arrays. Positions and velocities are 2-vectors stored
+/// contiguously; indices are stable for the life of a simulation (gauges refer to them).
+template <bool Rotational>
+struct particle_store {
+  static constexpr bool rotational = Rotational;
+  std::vector<vec2> x;          ///< centre, m
+  std::vector<vec2> v;          ///< velocity, m/s (leapfrog: at the half step)
+  std::vector<double> r;        ///< radius, m
+  std::vector<double> inv_mass; ///< 1 / m, m/kg (per unit thickness)
+  [[no_unique_address]] rotation_fields<Rotational> rot;
+
+  std::size_t size() const { return x.size(); }
+  double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
+  double omega(std::size_t i) const {
+    if constexpr (Rotational) return rot.omega[i];
+    else return 0.0;
+  }
+  bool operator==(const particle_store&) const = default;
+};
+
+/// @brief The symmetric 3x3 (force, torque) damping block of one particle: the sum over its
+/// dashpots of c g g^T, g = (g_t, g_r) being the dashpot's Jacobian on this particle.
+struct damping_block {
+  double xx = 0, xy = 0, yy = 0, xw = 0, yw = 0, ww = 0;
+};
+
+/// @brief Loads accumulated during one step (scratch, not part of the state).
+template <bool Rotational, bool Implicit>
+struct loads {
+  std::vector<vec2> f;               ///< force, N/m
+  std::vector<double> torque;        ///< N m/m (empty when not rotational)
+  std::vector<damping_block> block;  ///< empty unless dashpots are implicit
+
+  void reset(std::size_t n) {
+    f.assign(n, vec2::Zero());
+    if constexpr (Rotational) torque.assign(n, 0.0);
+    if constexpr (Implicit) block.assign(n, damping_block{});
+  }
+
+  /// @brief Apply a generalized force s * (g_t, g_r) to particle i.
+  void add(std::size_t i, double s, const vec2& gt, double gr) {
+    f[i] += s * gt;
+    if constexpr (Rotational) torque[i] += s * gr;
+  }
+  /// @brief A dashpot's implicit part c g g^T on particle i.
+  void add_block(std::size_t i, double c, const vec2& gt, double gr) {
+    if constexpr (Implicit) {
+      damping_block& b = block[i];
+      b.xx += c * gt.x() * gt.x();
+      b.xy += c * gt.x() * gt.y();
+      b.yy += c * gt.y() * gt.y();
+      if constexpr (Rotational) {
+        b.xw += c * gt.x() * gr;
+        b.yw += c * gt.y() * gr;
+        b.ww += c * gr * gr;
+      }
+    }
+  }
+};
+
+}  // namespace rockdem

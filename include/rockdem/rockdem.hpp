@@ -1,0 +1,26 @@
+#pragma once
+/// @file
+/// @brief Umbrella header: the whole core (needs Eigen only).
+
+#include "rockdem/bond/none.hpp"
+#include "rockdem/bond/timoshenko_beam.hpp"
+#include "rockdem/boundary/platen.hpp"
+#include "rockdem/contact/hertz_line.hpp"
+#include "rockdem/contact/linear_spring.hpp"
+#include "rockdem/contact/none.hpp"
+#include "rockdem/core/error.hpp"
+#include "rockdem/core/particles.hpp"
+#include "rockdem/core/types.hpp"
+#include "rockdem/damping/critical_viscous.hpp"
+#include "rockdem/damping/local_cundall.hpp"
+#include "rockdem/damping/none.hpp"
+#include "rockdem/integrate/leapfrog.hpp"
+#include "rockdem/neighbor/pairs.hpp"
+#include "rockdem/observe/crack_log.hpp"
+#include "rockdem/shape/disk.hpp"
+#include "rockdem/sim/build.hpp"
+#include "rockdem/sim/energy.hpp"
+#include "rockdem/sim/model.hpp"
+#include "rockdem/sim/simulation.hpp"
+#include "rockdem/sim/step.hpp"
+#include "rockdem/sim/time_step.hpp"

@@ -1,0 +1,137 @@
+#pragma once
+/// @file
+/// @brief The simulation: its laws (immutable), its state (everything a restart needs) and its
+/// scratch (rebuilt every step). Stepping, time-step selection and measurement are free functions
+/// in other headers; nothing here does I/O.
+
+#include <cstdint>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "rockdem/boundary/platen.hpp"
+#include "rockdem/core/error.hpp"
+#include "rockdem/core/particles.hpp"
+#include "rockdem/neighbor/pairs.hpp"
+#include "rockdem/sim/model.hpp"
+
+namespace rockdem {
+
+/// @brief Dashpot coefficients of one bond (eq 6-7), stored only with a viscous damper.
+template <bool Viscous>
+struct bond_dashpots {
+  double cn = 0, cs = 0;
+  bool operator==(const bond_dashpots&) const = default;
+};
+template <>
+struct bond_dashpots<false> {
+  bool operator==(const bond_dashpots&) const = default;
+};
+
+/// @brief One intact bond: its particles, its law's state, its dashpots. Broken bonds are removed
+/// from the list (order kept), so the bond loop only sees live bonds.
+template <class M>
+struct bond_record {
+  index_t a, b;
+  typename M::bond_law::state_type s;
+  [[no_unique_address]] bond_dashpots<M::damper::viscous> c;
+};
+
+/// @brief One candidate contact pair (within the Verlet skin, not bonded), sorted by (a, b).
+template <class M>
+struct contact_record {
+  index_t a, b;
+  typename M::contact_law::state_type s;
+};
+
+/// @brief One particle within reach of a platen.
+template <class M>
+struct wall_contact_record {
+  index_t wall, p;
+  typename M::contact_law::wall_state_type s;
+};
+
+struct empty_list {
+  bool empty() const { return true; }
+  static constexpr std::size_t size() { return 0; }
+};
+
+/// @brief Everything that defines where a run is: restoring a copy of it and stepping on
+/// reproduces the original run bit for bit (the radial-strain controller rolls back on this).
+template <class M>
+struct state {
+  particle_store<M::rotational> particles;
+  [[no_unique_address]] std::conditional_t<M::has_bonds, std::vector<bond_record<M>>, empty_list>
+      bonds;
+  [[no_unique_address]] std::conditional_t<M::has_contacts, std::vector<contact_record<M>>,
+                                           empty_list> contacts;
+  [[no_unique_address]] std::conditional_t<M::has_contacts,
+                                           std::vector<wall_contact_record<M>>, empty_list>
+      wall_contacts;
+  std::vector<boundary::platen> walls;
+  [[no_unique_address]] typename M::log_type log;
+  std::vector<vec2> x_at_rebuild;     ///< positions at the last neighbour rebuild
+  std::vector<vec2> wall_at_rebuild;  ///< platen points at the last rebuild
+  double time = 0;                    ///< s
+  std::uint64_t step = 0;
+  std::uint64_t rebuilds = 0;
+  std::uint64_t broken = 0;           ///< bonds broken so far
+};
+
+/// @brief Scratch reused every step; never part of a snapshot.
+template <class M>
+struct scratch {
+  loads<M::rotational, M::implicit_damping> load;
+  neighbor::cell_list cells;
+  neighbor::exclusion excluded;
+  neighbor::pair_list pairs;
+  neighbor::pair_list broken;  ///< bonds broken in this step
+  std::vector<std::pair<std::size_t, vec2>> wall_spring;  ///< (wall contact, spring force)
+  std::vector<double> wall_cn, wall_cs, wall_lever;
+};
+
+/// @brief The laws of a scene, as values.
+template <class M>
+struct laws {
+  typename M::bond_law bond{};
+  typename M::contact_law contact{};
+  typename M::damper damper{};
+};
+
+/// @brief Numerical settings of a scene.
+struct settings {
+  double density = 2742.0;           ///< particle density, kg/m^3 (Table 2)
+  double time_step = 0.0;            ///< s; 0 = time_step_fraction * the computed stable bound
+  double time_step_fraction = 0.8;   ///< fraction of the stable bound used when time_step = 0
+  double skin = 0.0;                 ///< Verlet skin, m; 0 = 0.2 * mean radius
+  bool check_time_step = true;       ///< refuse a time step above the stable bound
+  double max_relative_move = 0.05;   ///< instability: a particle moving this many radii in a step
+
+  void validate() const {
+    require_positive("density", density);
+    require_non_negative("time_step", time_step);
+    require_open("time_step_fraction", time_step_fraction, 0.0, 1.0 + 1e-12);
+    require_non_negative("skin", skin);
+    require_open("max_relative_move", max_relative_move, 0.0, 1.0 + 1e-12);
+  }
+};
+
+/// @brief A simulation of model M: laws and settings, the state, and scratch.
+template <class M>
+struct simulation {
+  using model_type = M;
+  laws<M> law;
+  settings config;
+  double dt = 0;       ///< time step in use, s
+  double skin = 0;     ///< Verlet skin in use, m
+  state<M> st;
+  scratch<M> work;
+};
+
+/// @brief Input geometry: disks and the pairs to bond (usually every touching pair).
+struct specimen_input {
+  std::vector<double> x, y, r;                   ///< m
+  std::vector<std::pair<index_t, index_t>> bonds;
+};
+
+}  // namespace rockdem

@@ -1,0 +1,368 @@
+#pragma once
+/// @file
+/// @brief One time step: neighbour update, the bond, contact and wall passes, the integrator,
+/// the platens' motion. The order is fixed and every sum runs in index order, so a run is
+/// reproducible bit for bit.
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "rockdem/damping/critical_viscous.hpp"
+#include "rockdem/sim/simulation.hpp"
+
+namespace rockdem {
+
+namespace detail {
+
+/// @brief A dashpot between a and b with coefficient c, Jacobians (ga, gra) and (gb, grb), and
+/// the current contributions wa = ga . u_a, wb = gb . u_b to its relative velocity.
+template <class M>
+inline void add_dashpot(scratch<M>& w, const typename M::damper&, index_t a, const vec2& ga,
+                        double gra, index_t b, const vec2& gb, double grb, double c, double wa,
+                        double wb) {
+  auto& l = w.load;
+  if constexpr (M::implicit_damping) {
+    // Own velocity implicit (block), neighbour's explicit (block-Jacobi).
+    l.add(a, -c * wb, ga, gra);
+    l.add_block(a, c, ga, gra);
+    l.add(b, -c * wa, gb, grb);
+    l.add_block(b, c, gb, grb);
+  } else {
+    l.add(a, -c * (wa + wb), ga, gra);
+    l.add(b, -c * (wa + wb), gb, grb);
+  }
+}
+
+/// @brief A one-sided dashpot between particle p and a platen whose motion adds `wwall` to the
+/// relative velocity.
+template <class M>
+inline void add_wall_dashpot(scratch<M>& w, index_t p, const vec2& g, double gr, double c,
+                             double wp, double wwall) {
+  auto& l = w.load;
+  if constexpr (M::implicit_damping) {
+    l.add(p, -c * wwall, g, gr);
+    l.add_block(p, c, g, gr);
+  } else {
+    l.add(p, -c * (wp + wwall), g, gr);
+  }
+}
+
+template <class M>
+inline double pair_mass_of(const particle_store<M::rotational>& p, index_t a, index_t b) {
+  return damping::pair_mass(p.mass(a), p.mass(b));
+}
+
+}  // namespace detail
+
+/// @brief Rebuild the candidate contact and wall-contact lists, keeping the history of pairs
+/// that stay candidates (merge of two sorted lists).
+template <class M>
+void rebuild_neighbors(simulation<M>& sim) {
+  auto& st = sim.st;
+  auto& w = sim.work;
+  const auto& p = st.particles;
+  st.x_at_rebuild = p.x;
+  st.wall_at_rebuild.resize(st.walls.size());
+  for (std::size_t k = 0; k < st.walls.size(); ++k) st.wall_at_rebuild[k] = st.walls[k].point;
+  ++st.rebuilds;
+  if constexpr (M::has_contacts) {
+    if constexpr (M::has_bonds)
+      w.excluded.build(p.size(), st.bonds, [](const auto& b) { return std::pair{b.a, b.b}; });
+    w.cells.find_pairs(p.x, p.r, sim.skin, w.excluded, w.pairs);
+    std::vector<contact_record<M>> next;
+    next.reserve(w.pairs.size());
+    std::size_t k = 0;
+    for (const auto& [a, b] : w.pairs) {
+      const auto key = neighbor::pair_key(a, b);
+      while (k < st.contacts.size() && neighbor::pair_key(st.contacts[k].a, st.contacts[k].b) < key)
+        ++k;
+      if (k < st.contacts.size() && st.contacts[k].a == a && st.contacts[k].b == b)
+        next.push_back(st.contacts[k]);
+      else
+        next.push_back({a, b, sim.law.contact.make_state(p.r[a], p.r[b])});
+    }
+    st.contacts = std::move(next);
+
+    std::vector<wall_contact_record<M>> wnext;
+    std::size_t q = 0;
+    for (index_t wi = 0; wi < st.walls.size(); ++wi)
+      for (index_t i = 0; i < p.size(); ++i) {
+        if (st.walls[wi].distance(p.x[i]) >= p.r[i] + sim.skin) continue;
+        while (q < st.wall_contacts.size() &&
+               neighbor::pair_key(st.wall_contacts[q].wall, st.wall_contacts[q].p) <
+                   neighbor::pair_key(wi, i))
+          ++q;
+        if (q < st.wall_contacts.size() && st.wall_contacts[q].wall == wi &&
+            st.wall_contacts[q].p == i)
+          wnext.push_back(st.wall_contacts[q]);
+        else
+          wnext.push_back({wi, i, sim.law.contact.make_wall_state(p.r[i], st.walls[wi])});
+      }
+    st.wall_contacts = std::move(wnext);
+  }
+}
+
+/// @brief True when some pair may have come within contact since the last rebuild: a particle
+/// moved more than half the skin, or a particle and a platen together moved more than the skin.
+template <class M>
+bool needs_rebuild(const simulation<M>& sim) {
+  if constexpr (!M::has_contacts) {
+    return false;
+  } else {
+    const auto& st = sim.st;
+    double d2 = 0;
+    for (std::size_t i = 0; i < st.particles.size(); ++i)
+      d2 = std::max(d2, (st.particles.x[i] - st.x_at_rebuild[i]).squaredNorm());
+    const double dmax = std::sqrt(d2);
+    double wmax = 0;
+    for (std::size_t k = 0; k < st.walls.size(); ++k)
+      wmax = std::max(wmax, (st.walls[k].point - st.wall_at_rebuild[k]).norm());
+    return 2.0 * dmax > sim.skin || dmax + wmax > sim.skin;
+  }
+}
+
+/// @brief The bond pass: eq 1-3 for every intact bond, breakage (section 2.2) in the step where
+/// the strength is reached, the bond's loads and dashpots (eq 6-8).
+template <class M>
+void bond_pass(simulation<M>& sim) {
+  if constexpr (M::has_bonds) {
+    auto& st = sim.st;
+    auto& p = st.particles;
+    auto& w = sim.work;
+    const auto& law = sim.law.bond;
+    const double dt = sim.dt;
+    bool any_broken = false;
+    for (auto& bd : st.bonds) {
+      const index_t a = bd.a, b = bd.b;
+      const vec2 dx = p.x[b] - p.x[a];
+      const double d = dx.norm();
+      const vec2 n = dx / d;
+      const vec2 t = perp(n);
+      const vec2 dv = p.v[b] - p.v[a];
+      const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
+      const double wa = p.omega(a), wb = p.omega(b);
+      bond::kinematics k{n, d, dv.dot(n), dv.dot(t) - h * (wa + wb), wb - wa};
+      const bond::force f = law.update(bd.s, k, dt);
+      if (auto c = law.check_failure(bd.s, f)) {
+        c->time = st.time;
+        c->step = st.step;
+        c->position = p.x[a] + h * n;
+        c->a = a;
+        c->b = b;
+        st.log.record(*c);
+        w.broken.emplace_back(a, b);
+        bd.b = bd.a;  // mark: a bond with a == b is dropped after the pass
+        any_broken = true;
+        continue;
+      }
+      // Loads: fn along g_n, fs along g_s, m along g_theta (bond/kinematics.hpp).
+      w.load.add(a, 1.0, -f.fn * n - f.fs * t, -h * f.fs - f.m);
+      w.load.add(b, 1.0, f.fn * n + f.fs * t, -h * f.fs + f.m);
+      if constexpr (M::damper::viscous) {
+        detail::add_dashpot<M>(w, sim.law.damper, a, -n, 0.0, b, n, 0.0, bd.c.cn, -p.v[a].dot(n),
+                               p.v[b].dot(n));
+        detail::add_dashpot<M>(w, sim.law.damper, a, -t, -h, b, t, -h, bd.c.cs,
+                               -p.v[a].dot(t) - h * wa, p.v[b].dot(t) - h * wb);
+      }
+    }
+    if (any_broken) drop_broken_bonds(sim);
+  }
+}
+
+/// @brief Remove the bonds marked broken (a == b) keeping the order of the others; their pairs
+/// become contact candidates at once (they touch), with fresh history.
+template <class M>
+void drop_broken_bonds(simulation<M>& sim) {
+  if constexpr (M::has_bonds) {
+    auto& st = sim.st;
+    auto& broken = sim.work.broken;
+    const std::size_t before = st.bonds.size();
+    std::erase_if(st.bonds, [](const bond_record<M>& bd) { return bd.a == bd.b; });
+    st.broken += before - st.bonds.size();
+    if constexpr (M::has_contacts) {
+      const auto& p = st.particles;
+      for (const auto& [a, b] : broken)
+        st.contacts.push_back({a, b, sim.law.contact.make_state(p.r[a], p.r[b])});
+      std::sort(st.contacts.begin(), st.contacts.end(), [](const auto& x, const auto& y) {
+        return neighbor::pair_key(x.a, x.b) < neighbor::pair_key(y.a, y.b);
+      });
+    }
+    broken.clear();
+  }
+}
+
+
+/// @brief The contact pass: every candidate pair that overlaps gets the contact law (eq 16-17,
+/// 20-21, 24) and its dashpots (eq 22-23). The contact point sits on the overlap's midline, at
+/// la = ra - delta/2 from a and lb = rb - delta/2 from b, so la + lb = d (objective).
+template <class M>
+void contact_pass(simulation<M>& sim) {
+  if constexpr (M::has_contacts) {
+    auto& st = sim.st;
+    auto& p = st.particles;
+    auto& w = sim.work;
+    const auto& law = sim.law.contact;
+    const double dt = sim.dt;
+    for (auto& c : st.contacts) {
+      const index_t a = c.a, b = c.b;
+      const vec2 dx = p.x[b] - p.x[a];
+      const double d2 = dx.squaredNorm();
+      const double reach = p.r[a] + p.r[b];
+      if (d2 >= reach * reach) {
+        law.reset(c.s);
+        continue;
+      }
+      const double d = std::sqrt(d2);
+      const double delta = reach - d;
+      const vec2 n = dx / d;
+      const vec2 t = perp(n);
+      const double la = p.r[a] - 0.5 * delta, lb = p.r[b] - 0.5 * delta;
+      const vec2 dv = p.v[b] - p.v[a];
+      const double wa = p.omega(a), wb = p.omega(b);
+      const double vs = M::tangential ? dv.dot(t) - la * wa - lb * wb : 0.0;
+      const contact::force f = law.update(c.s, delta, vs, dt);
+      w.load.add(a, 1.0, -f.fn * n - f.fs * t, -la * f.fs);
+      w.load.add(b, 1.0, f.fn * n + f.fs * t, -lb * f.fs);
+      if constexpr (M::damper::viscous) {
+        const double mij = detail::pair_mass_of<M>(p, a, b);
+        const auto& dmp = sim.law.damper;
+        detail::add_dashpot<M>(w, dmp, a, -n, 0.0, b, n, 0.0, dmp.coefficient(mij, f.kn),
+                               -p.v[a].dot(n), p.v[b].dot(n));
+        if constexpr (M::tangential)
+          detail::add_dashpot<M>(w, dmp, a, -t, -la, b, t, -lb, dmp.coefficient(mij, f.ks),
+                                 -p.v[a].dot(t) - la * wa, p.v[b].dot(t) - lb * wb);
+      }
+    }
+  }
+}
+
+/// @brief The wall pass: particles on the platens (eq 18-19 with the wall's modulus, the wall's
+/// friction). The contact point is on the wall surface, at r - delta from the centre. The
+/// spring part of each wall force is kept so that the platen's reaction can be completed with
+/// the dashpots at the new velocities after the update.
+template <class M>
+void wall_pass(simulation<M>& sim) {
+  auto& st = sim.st;
+  auto& w = sim.work;
+  w.wall_spring.clear();
+  w.wall_cn.clear();
+  w.wall_cs.clear();
+  w.wall_lever.clear();
+  if constexpr (M::has_contacts) {
+    auto& p = st.particles;
+    const auto& law = sim.law.contact;
+    const double dt = sim.dt;
+    for (std::size_t k = 0; k < st.wall_contacts.size(); ++k) {
+      auto& c = st.wall_contacts[k];
+      const boundary::platen& wall = st.walls[c.wall];
+      const index_t i = c.p;
+      const double delta = p.r[i] - wall.distance(p.x[i]);
+      if (!(delta > 0)) {
+        law.reset_wall(c.s);
+        continue;
+      }
+      const vec2 n = wall.normal;
+      const vec2 t = perp(n);
+      const double l = p.r[i] - delta;
+      const vec2 dv = p.v[i] - wall.velocity;
+      const double wi = p.omega(i);
+      const double vs = M::tangential ? dv.dot(t) - l * wi : 0.0;
+      const contact::force f = law.update_wall(c.s, wall, delta, vs, dt);
+      const vec2 spring = f.fn * n + f.fs * t;
+      w.load.add(i, 1.0, spring, -l * f.fs);
+      w.wall_spring.emplace_back(k, spring);
+      double cn = 0, cs = 0;
+      if constexpr (M::damper::viscous) {
+        const auto& dmp = sim.law.damper;
+        const double m = p.mass(i);  // eq 8 with an infinitely heavy wall: m_ij = 2 m
+        cn = dmp.coefficient(2.0 * m, f.kn);
+        detail::add_wall_dashpot<M>(w, i, n, 0.0, cn, p.v[i].dot(n), -wall.velocity.dot(n));
+        if constexpr (M::tangential) {
+          cs = dmp.coefficient(2.0 * m, f.ks);
+          detail::add_wall_dashpot<M>(w, i, t, -l, cs, p.v[i].dot(t) - l * wi,
+                                      -wall.velocity.dot(t));
+        }
+      }
+      w.wall_cn.push_back(cn);
+      w.wall_cs.push_back(cs);
+      w.wall_lever.push_back(l);
+    }
+  }
+}
+
+/// @brief The platens' reactions: minus the spring forces on their particles, minus the dashpot
+/// forces at the velocities just computed (what the particles actually received).
+template <class M>
+void wall_reactions(simulation<M>& sim) {
+  auto& st = sim.st;
+  auto& w = sim.work;
+  for (auto& wall : st.walls) wall.force = vec2::Zero();
+  if constexpr (M::has_contacts) {
+    const auto& p = st.particles;
+    for (std::size_t q = 0; q < w.wall_spring.size(); ++q) {
+      const auto& [k, spring] = w.wall_spring[q];
+      const auto& c = st.wall_contacts[k];
+      boundary::platen& wall = st.walls[c.wall];
+      vec2 f = spring;
+      if constexpr (M::damper::viscous) {
+        const vec2 n = wall.normal, t = perp(n);
+        const vec2 dv = p.v[c.p] - wall.velocity;
+        f -= w.wall_cn[q] * dv.dot(n) * n;
+        if constexpr (M::tangential)
+          f -= w.wall_cs[q] * (dv.dot(t) - w.wall_lever[q] * p.omega(c.p)) * t;
+      }
+      wall.force -= f;
+    }
+  }
+}
+
+/// @brief All loads of this step, from the current positions and velocities.
+template <class M>
+void compute_loads(simulation<M>& sim) {
+  sim.work.load.reset(sim.st.particles.size());
+  bond_pass(sim);
+  contact_pass(sim);
+  wall_pass(sim);
+}
+
+/// @brief Advance the simulation by one step. Throws instability_error if a particle moves more
+/// than `max_relative_move` radii in one step or its state is not finite.
+template <class M>
+void step(simulation<M>& sim) {
+  auto& st = sim.st;
+  if (needs_rebuild(sim)) rebuild_neighbors(sim);
+  compute_loads(sim);
+  const integrate::update_report rep = M::integrator::advance(
+      st.particles, sim.work.load, sim.dt, sim.law.damper.local_factor());
+  if (!rep.finite || rep.max_relative_move > sim.config.max_relative_move) {
+    std::ostringstream msg;
+    msg.precision(4);
+    msg << "unstable run at step " << st.step << " (t = " << st.time << " s): particle "
+        << rep.worst;
+    if (rep.finite)
+      msg << " moved " << rep.max_relative_move << " radii in one step (limit max_relative_move = "
+          << sim.config.max_relative_move << ")";
+    else
+      msg << " has a non-finite position or velocity";
+    msg << "; time step " << sim.dt
+        << " s. The kinetic energy is running away: reduce the time step or the loading rate, "
+           "or check the stiffnesses and the damping.";
+    throw instability_error(msg.str());
+  }
+  wall_reactions(sim);
+  for (auto& wall : st.walls) wall.point += sim.dt * wall.velocity;
+  st.time += sim.dt;
+  ++st.step;
+}
+
+/// @brief Run `steps` steps, calling each observer as `obs(const simulation&)` after every step.
+template <class M, class... Observers>
+void run(simulation<M>& sim, std::uint64_t steps, Observers&&... obs) {
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    step(sim);
+    (obs(static_cast<const simulation<M>&>(sim)), ...);
+  }
+}
+
+}  // namespace rockdem

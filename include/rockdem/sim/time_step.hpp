@@ -1,0 +1,203 @@
+#pragma once
+/// @file
+/// @brief The stable time step, from masses, inertias, bond and contact stiffnesses and the
+/// damping in use.
+///
+/// The undamped leapfrog is stable for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of
+/// M^{-1/2} K M^{-1/2} over all translational and rotational degrees of freedom. It is found by
+/// power iteration on the tangent stiffness (bonds: k_n, k_s, k_theta along their Jacobians;
+/// contacts and platens: the Hertz tangent dP/d delta), which converges from below; Gershgorin's
+/// bound brackets it from above. The damper then changes the bound:
+/// - semi-implicit viscous dashpots (the default): 2 / omega_max (the one-oscillator bound with
+///   critical damping, 4.83 / omega, is higher still; the tests check the lattice at the bound);
+/// - explicit dashpots: (2 / omega)(sqrt(1 + zeta^2) - zeta) with zeta = c_max / (2 omega_max),
+///   c_max the largest eigenvalue of M^{-1/2} C M^{-1/2} (a lower, safe estimate);
+/// - local or no damping: 2 / omega_max.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "rockdem/sim/simulation.hpp"
+
+namespace rockdem {
+
+/// @brief What the time-step analysis found.
+struct time_step_report {
+  double bound = 0;          ///< stable step, s
+  double omega_max = 0;      ///< rad/s, from power iteration
+  double omega_gershgorin = 0;  ///< rad/s, an upper bound on omega_max
+  double damping_max = 0;    ///< largest eigenvalue of M^{-1/2} C M^{-1/2}, 1/s (explicit only)
+  int iterations = 0;
+};
+
+namespace detail {
+
+/// @brief Generalized vectors over (x, y, theta) of every particle.
+struct dof_vector {
+  std::vector<vec2> t;
+  std::vector<double> r;
+  void assign(std::size_t n) {
+    t.assign(n, vec2::Zero());
+    r.assign(n, 0.0);
+  }
+};
+
+/// @brief For each stiffness (or dashpot) term k along Jacobians (ga, gb) of particles (a, b),
+/// calls visit(a, ga, gra, b, gb, grb, k); for one-sided wall terms b = a and gb = 0.
+template <class M, class Visit>
+void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
+  const auto& st = sim.st;
+  const auto& p = st.particles;
+  const auto mij = [&](index_t a, index_t b) { return damping::pair_mass(p.mass(a), p.mass(b)); };
+  if constexpr (M::has_bonds) {
+    const auto& law = sim.law.bond;
+    for (const auto& bd : st.bonds) {
+      const vec2 dx = p.x[bd.b] - p.x[bd.a];
+      const double d = dx.norm();
+      const vec2 n = dx / d, t = perp(n);
+      const double h = 0.5 * d;
+      double kn = law.normal_stiffness(bd.s), ks = law.shear_stiffness(bd.s),
+             kt = law.rotational_stiffness(bd.s);
+      if (damping) {
+        if constexpr (M::damper::viscous) {
+          kn = bd.c.cn;
+          ks = bd.c.cs;
+          kt = 0;
+        }
+      }
+      visit(bd.a, -n, 0.0, bd.b, n, 0.0, kn);
+      if constexpr (M::rotational) {
+        visit(bd.a, -t, -h, bd.b, t, -h, ks);
+        visit(bd.a, vec2(0, 0), -1.0, bd.b, vec2(0, 0), 1.0, kt);
+      }
+    }
+  }
+  if constexpr (M::has_contacts) {
+    const auto& law = sim.law.contact;
+    for (const auto& c : st.contacts) {
+      const vec2 dx = p.x[c.b] - p.x[c.a];
+      const double d = dx.norm(), delta = p.r[c.a] + p.r[c.b] - d;
+      if (!(delta > 0)) continue;
+      const vec2 n = dx / d, t = perp(n);
+      double k = law.tangent_stiffness(c.s, delta);
+      if (damping) k = sim.law.damper.coefficient(mij(c.a, c.b), k);
+      visit(c.a, -n, 0.0, c.b, n, 0.0, k);
+      if constexpr (M::tangential)
+        visit(c.a, -t, -(p.r[c.a] - 0.5 * delta), c.b, t, -(p.r[c.b] - 0.5 * delta), k);
+    }
+    for (const auto& c : st.wall_contacts) {
+      const auto& wall = st.walls[c.wall];
+      const double delta = p.r[c.p] - wall.distance(p.x[c.p]);
+      if (!(delta > 0)) continue;
+      double k = law.wall_tangent_stiffness(c.s, delta);
+      if (damping) k = sim.law.damper.coefficient(2.0 * p.mass(c.p), k);
+      const vec2 n = wall.normal, t = perp(n);
+      visit(c.p, n, 0.0, c.p, vec2(0, 0), 0.0, k);
+      if constexpr (M::tangential) visit(c.p, t, -(p.r[c.p] - delta), c.p, vec2(0, 0), 0.0, k);
+    }
+  }
+}
+
+/// @brief y = M^{-1/2} K M^{-1/2} x (or with C for damping).
+template <class M>
+void apply_normalized(const simulation<M>& sim, bool damping, const dof_vector& x, dof_vector& y,
+                      const std::vector<double>& st, const std::vector<double>& sr) {
+  y.assign(x.t.size());
+  for_each_term(sim, damping,
+                [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb,
+                    double k) {
+                  const double s = st[a] * ga.dot(x.t[a]) + sr[a] * gra * x.r[a] +
+                                   st[b] * gb.dot(x.t[b]) + sr[b] * grb * x.r[b];
+                  y.t[a] += (k * s * st[a]) * ga;
+                  y.r[a] += k * s * sr[a] * gra;
+                  y.t[b] += (k * s * st[b]) * gb;
+                  y.r[b] += k * s * sr[b] * grb;
+                });
+}
+
+template <class M>
+double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations, double& gersh) {
+  const auto& p = sim.st.particles;
+  const std::size_t n = p.size();
+  std::vector<double> st(n), sr(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    st[i] = std::sqrt(p.inv_mass[i]);
+    if constexpr (M::rotational) sr[i] = std::sqrt(p.rot.inv_inertia[i]);
+  }
+  // Gershgorin: each term adds |k g_i g_j| scaled into the rows it touches.
+  std::vector<double> row(3 * n, 0.0);
+  for_each_term(sim, damping,
+                [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb,
+                    double k) {
+                  const double ea[3] = {st[a] * ga.x(), st[a] * ga.y(), sr[a] * gra};
+                  const double eb[3] = {st[b] * gb.x(), st[b] * gb.y(), sr[b] * grb};
+                  double sa = 0, sb = 0;
+                  for (int q = 0; q < 3; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
+                  for (int q = 0; q < 3; ++q) {
+                    row[3 * a + q] += k * std::abs(ea[q]) * (sa + sb);
+                    row[3 * b + q] += k * std::abs(eb[q]) * (sa + sb);
+                  }
+                });
+  gersh = row.empty() ? 0.0 : *std::max_element(row.begin(), row.end());
+
+  dof_vector x, y;
+  x.assign(n);
+  std::uint64_t seed = 0x9e3779b97f4a7c15ULL;
+  const auto next = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53 - 0.5;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    x.t[i] = vec2(next(), next());
+    x.r[i] = M::rotational ? next() : 0.0;
+  }
+  double lambda = 0;
+  for (int it = 0; it < iterations; ++it) {
+    double xx = 0;
+    for (std::size_t i = 0; i < n; ++i) xx += x.t[i].squaredNorm() + x.r[i] * x.r[i];
+    if (xx == 0) return 0;
+    apply_normalized(sim, damping, x, y, st, sr);
+    double xy = 0, yy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      xy += x.t[i].dot(y.t[i]) + x.r[i] * y.r[i];
+      yy += y.t[i].squaredNorm() + y.r[i] * y.r[i];
+    }
+    lambda = xy / xx;
+    if (yy == 0) return 0;
+    const double s = 1.0 / std::sqrt(yy);
+    for (std::size_t i = 0; i < n; ++i) {
+      x.t[i] = s * y.t[i];
+      x.r[i] = s * y.r[i];
+    }
+  }
+  return lambda;
+}
+
+}  // namespace detail
+
+/// @brief The stable time step of the scene as it stands (see the file comment).
+template <class M>
+time_step_report stable_time_step(const simulation<M>& sim, int iterations = 300) {
+  time_step_report rep;
+  rep.iterations = iterations;
+  double g = 0;
+  const double lambda = detail::largest_eigenvalue(sim, false, iterations, g);
+  rep.omega_max = std::sqrt(std::max(lambda, 0.0));
+  rep.omega_gershgorin = std::sqrt(g);
+  if (!(rep.omega_max > 0)) {
+    rep.bound = INFINITY;
+    return rep;
+  }
+  rep.bound = 2.0 / rep.omega_max;
+  if constexpr (M::damper::viscous && !M::damper::implicit) {
+    double gc = 0;
+    rep.damping_max = detail::largest_eigenvalue(sim, true, iterations, gc);
+    const double zeta = rep.damping_max / (2.0 * rep.omega_max);
+    rep.bound *= std::sqrt(1.0 + zeta * zeta) - zeta;
+  }
+  return rep;
+}
+
+}  // namespace rockdem
