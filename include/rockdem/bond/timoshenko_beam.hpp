@@ -98,16 +98,17 @@ struct timoshenko_beam {
   /// the shear stress reaches tau_c (criterion 2), with sigma = fn/D and tau = fs/D (eq 13-14,
   /// spring forces only). The crack is classified by criteria 1-3; its energy is eq 15.
   std::optional<crack> check_failure(const state_type& s, const force& f) const {
-    const double sigma = f.fn / s.diameter;
-    const double tau = f.fs / s.diameter;
-    const bool tension = sigma < 0.0 && -sigma >= tensile_strength;
-    const bool shear = std::abs(tau) >= shear_strength;
-    if (!tension && !shear) return std::nullopt;
+    // Compared as forces (sigma_c D, tau_c D) so that the intact case costs no division.
+    const bool tension = f.fn <= -tensile_strength * s.diameter;
+    const bool shear = std::abs(f.fs) >= shear_strength * s.diameter;
+    if (!tension && !shear) [[likely]]
+      return std::nullopt;
     crack c;
-    c.criterion = tension ? break_criterion::tension : break_criterion::shear;
-    c.mode = classify(sigma, tau);
-    c.sigma = sigma;
-    c.tau = tau;
+    c.sigma = f.fn / s.diameter;
+    c.tau = f.fs / s.diameter;
+    c.criterion = (c.sigma < 0.0 && -c.sigma >= tensile_strength) ? break_criterion::tension
+                                                                  : break_criterion::shear;
+    c.mode = classify(c.sigma, c.tau);
     c.energy = ae_energy(f.fn, f.fs, s.kn, s.ks);
     return c;
   }

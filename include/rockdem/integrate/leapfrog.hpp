@@ -47,28 +47,30 @@ struct leapfrog {
       }
       const double im = p.inv_mass[i];
       if constexpr (Implicit) {
+        // (M + dt B) u' = M u + dt F, divided through by M: (1 + dt M^-1 B) u' = u + dt M^-1 F.
         const damping_block& b = l.block[i];
-        const double m = 1.0 / im;
+        const double ci = dt * im;
         if constexpr (Rot) {
-          const double I = 1.0 / p.rot.inv_inertia[i];
-          const double w = p.rot.omega[i];
-          const double r0 = m * p.v[i].x() + dt * f.x();
-          const double r1 = m * p.v[i].y() + dt * f.y();
-          const double r2 = I * w + dt * tq;
-          const double a00 = m + dt * b.xx, a01 = dt * b.xy, a02 = dt * b.xw;
-          const double a11 = m + dt * b.yy, a12 = dt * b.yw, a22 = I + dt * b.ww;
-          // Symmetric 3x3 solve by cofactors (the matrix is positive definite).
-          const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22,
-                       c02 = a01 * a12 - a02 * a11;
-          const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12,
-                       c22 = a00 * a11 - a01 * a01;
+          const double cj = dt * p.rot.inv_inertia[i];
+          const double r0 = p.v[i].x() + ci * f.x();
+          const double r1 = p.v[i].y() + ci * f.y();
+          const double r2 = p.rot.omega[i] + cj * tq;
+          const double a00 = 1.0 + ci * b.xx, a01 = ci * b.xy, a02 = ci * b.xw;
+          const double a10 = a01, a11 = 1.0 + ci * b.yy, a12 = ci * b.yw;
+          const double a20 = cj * b.xw, a21 = cj * b.yw, a22 = 1.0 + cj * b.ww;
+          // Cramer's rule; the matrix is similar to a positive definite one.
+          const double c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22,
+                       c02 = a10 * a21 - a11 * a20;
           const double inv_det = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
-          p.v[i] = vec2(c00 * r0 + c01 * r1 + c02 * r2, c01 * r0 + c11 * r1 + c12 * r2) * inv_det;
-          p.rot.omega[i] = (c02 * r0 + c12 * r1 + c22 * r2) * inv_det;
+          const double u0 = (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) * inv_det;
+          const double u1 = (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
+          const double u2 = (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
+          p.v[i] = vec2(u0, u1);
+          p.rot.omega[i] = u2;
         } else {
-          const double r0 = m * p.v[i].x() + dt * f.x();
-          const double r1 = m * p.v[i].y() + dt * f.y();
-          const double a00 = m + dt * b.xx, a01 = dt * b.xy, a11 = m + dt * b.yy;
+          const double r0 = p.v[i].x() + ci * f.x();
+          const double r1 = p.v[i].y() + ci * f.y();
+          const double a00 = 1.0 + ci * b.xx, a01 = ci * b.xy, a11 = 1.0 + ci * b.yy;
           const double inv_det = 1.0 / (a00 * a11 - a01 * a01);
           p.v[i] = vec2(a11 * r0 - a01 * r1, a00 * r1 - a01 * r0) * inv_det;
         }

@@ -132,22 +132,39 @@ void bond_pass(simulation<M>& sim) {
     auto& w = sim.work;
     const auto& law = sim.law.bond;
     const double dt = sim.dt;
+    constexpr bool rot = M::rotational;
+    constexpr bool viscous = M::damper::viscous;
+    constexpr bool implicit = M::implicit_damping;
+    // Raw pointers: the loads never alias the particle arrays, and telling the compiler so
+    // lets it keep the bond's kinematics in registers.
+    const vec2* __restrict x = p.x.data();
+    const vec2* __restrict v = p.v.data();
+    const double* __restrict om = nullptr;
+    double* __restrict tq = nullptr;
+    if constexpr (rot) {
+      om = p.rot.omega.data();
+      tq = w.load.torque.data();
+    }
+    vec2* __restrict f = w.load.f.data();
+    damping_block* __restrict blk = implicit ? w.load.block.data() : nullptr;
     bool any_broken = false;
     for (auto& bd : st.bonds) {
       const index_t a = bd.a, b = bd.b;
-      const vec2 dx = p.x[b] - p.x[a];
+      const vec2 dx = x[b] - x[a];
       const double d = dx.norm();
-      const vec2 n = dx / d;
+      const vec2 n = dx * (1.0 / d);
       const vec2 t = perp(n);
-      const vec2 dv = p.v[b] - p.v[a];
+      const vec2 va = v[a], vb = v[b];
       const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
-      const double wa = p.omega(a), wb = p.omega(b);
-      bond::kinematics k{n, d, dv.dot(n), dv.dot(t) - h * (wa + wb), wb - wa};
-      const bond::force f = law.update(bd.s, k, dt);
-      if (auto c = law.check_failure(bd.s, f)) {
+      double wa = 0, wb = 0;
+      if constexpr (rot) wa = om[a], wb = om[b];
+      const double na = n.dot(va), nb = n.dot(vb), ta = t.dot(va), tb = t.dot(vb);
+      const bond::kinematics k{n, d, nb - na, tb - ta - h * (wa + wb), wb - wa};
+      const bond::force fr = law.update(bd.s, k, dt);
+      if (auto c = law.check_failure(bd.s, fr)) [[unlikely]] {
         c->time = st.time;
         c->step = st.step;
-        c->position = p.x[a] + h * n;
+        c->position = x[a] + h * n;
         c->a = a;
         c->b = b;
         st.log.record(*c);
@@ -156,14 +173,49 @@ void bond_pass(simulation<M>& sim) {
         any_broken = true;
         continue;
       }
-      // Loads: fn along g_n, fs along g_s, m along g_theta (bond/kinematics.hpp).
-      w.load.add(a, 1.0, -f.fn * n - f.fs * t, -h * f.fs - f.m);
-      w.load.add(b, 1.0, f.fn * n + f.fs * t, -h * f.fs + f.m);
-      if constexpr (M::damper::viscous) {
-        detail::add_dashpot<M>(w, sim.law.damper, a, -n, 0.0, b, n, 0.0, bd.c.cn, -p.v[a].dot(n),
-                               p.v[b].dot(n));
-        detail::add_dashpot<M>(w, sim.law.damper, a, -t, -h, b, t, -h, bd.c.cs,
-                               -p.v[a].dot(t) - h * wa, p.v[b].dot(t) - h * wb);
+      // Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
+      // g_s = (-t, -h | t, -h), g_theta = (0, -1 | 0, 1).
+      double Fa_n = -fr.fn, Fa_t = -fr.fs, Fb_n = fr.fn, Fb_t = fr.fs;
+      double Ta = -h * fr.fs - fr.m, Tb = -h * fr.fs + fr.m;
+      if constexpr (viscous) {
+        const double cn = bd.c.cn, cs = bd.c.cs;
+        // Dashpots (eq 6-7), relative velocities w = g_a.u_a + g_b.u_b split per particle.
+        const double sa = -ta - h * wa, sb = tb - h * wb;  // shear parts of a and b
+        if constexpr (implicit) {
+          // Own part implicit (the block c g g^T), the other particle's part explicit.
+          Fa_n += cn * nb;
+          Fb_n += cn * na;
+          Fa_t += cs * sb;
+          Ta += cs * h * sb;
+          Fb_t -= cs * sa;
+          Tb += cs * h * sa;
+          const double nxx = n.x() * n.x(), nyy = n.y() * n.y(), nxy = n.x() * n.y();
+          const double bxx = cn * nxx + cs * nyy, byy = cn * nyy + cs * nxx,
+                       bxy = (cn - cs) * nxy;  // t t^T = [ny^2, -nx ny; -nx ny, nx^2]
+          const double bxw = cs * h * t.x(), byw = cs * h * t.y(), bww = cs * h * h;
+          damping_block& A = blk[a];
+          damping_block& B = blk[b];
+          A.xx += bxx, A.xy += bxy, A.yy += byy;
+          B.xx += bxx, B.xy += bxy, B.yy += byy;
+          if constexpr (rot) {
+            A.xw += bxw, A.yw += byw, A.ww += bww;
+            B.xw -= bxw, B.yw -= byw, B.ww += bww;
+          }
+        } else {
+          const double wn = nb - na, ws = sa + sb;
+          Fa_n += cn * wn;
+          Fb_n -= cn * wn;
+          Fa_t += cs * ws;
+          Ta += cs * h * ws;
+          Fb_t -= cs * ws;
+          Tb += cs * h * ws;
+        }
+      }
+      f[a] += Fa_n * n + Fa_t * t;
+      f[b] += Fb_n * n + Fb_t * t;
+      if constexpr (rot) {
+        tq[a] += Ta;
+        tq[b] += Tb;
       }
     }
     if (any_broken) drop_broken_bonds(sim);

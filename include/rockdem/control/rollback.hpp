@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// @brief The paper's radial strain control (section 3.2, Fig 6): the platen rate is revised
+/// every interval; an interval whose feedback error exceeds the tolerance is rolled back to its
+/// start (exact state restore) and re-run with a corrected rate.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <sstream>
+#include <vector>
+
+#include "rockdem/control/concepts.hpp"
+#include "rockdem/control/feedback.hpp"
+#include "rockdem/core/error.hpp"
+#include "rockdem/sim/build.hpp"
+
+namespace rockdem::control {
+
+/// @brief Interval control with rollback.
+///
+/// Target y*(t) = y0 + rate (t - t0). For an interval of T = interval * dt, the first trial
+/// rate comes from the last accepted interval's response dy/d(displacement); if the end error
+/// |y - y*| exceeds `tolerance` * max(|y*|, rate T) (paper: 5% of the target), the state is
+/// restored and the rate corrected by the secant method on the two latest trials (the response
+/// is monotone in the rate over one interval). After the peak the corrected rate turns negative
+/// and the platen backs off. After `max_reruns` failed trials the run stops with control_error.
+template <class Feedback = radial_strain>
+struct rollback {
+  Feedback feedback{};
+  double rate = 1.0;                ///< dy*/dt, units of y per s
+  std::uint64_t interval = 20000;   ///< steps per interval (paper: 20000)
+  double tolerance = 0.05;          ///< relative error allowed at the end of an interval
+  int max_reruns = 12;              ///< trials per interval length before halving it
+  std::uint64_t min_interval = 0;   ///< shortest interval when halving; 0 = interval / 64
+  double max_velocity = 0.5;        ///< m/s, both directions
+  double initial_velocity = 0.05;   ///< m/s, the first interval's first trial
+
+  double y0 = 0, t0 = 0, velocity = 0, response = 0;  // response: dy per metre of platen travel
+  double max_error = 0;                               ///< largest accepted relative error
+  /// @brief Optional: told of every trial (start time, trial number, rate, relative error).
+  std::function<void(double, int, double, double)> on_trial;
+
+  void validate() const {
+    require_positive("radial_strain_rate", rate);
+    require_positive("rollback_tolerance", tolerance);
+    require_positive("rollback_max_velocity", max_velocity);
+    require_positive("rollback_initial_velocity", initial_velocity);
+    if (interval == 0) throw parameter_error("rollback interval = 0 steps; allowed range [1, inf)");
+    if (max_reruns < 1)
+      throw parameter_error("rollback max_reruns = " + std::to_string(max_reruns) +
+                            " is outside the allowed range [1, inf)");
+  }
+  double target(double t) const { return y0 + rate * (t - t0); }
+
+  template <class Sim, class Rig>
+  void start(Sim& s, Rig& r) {
+    validate();
+    y0 = feedback(s, r);
+    t0 = s.st.time;
+    velocity = initial_velocity;
+    response = 0;
+    current_ = interval;
+    r.set_platen_velocity(s, velocity);
+  }
+
+  /// @brief One interval. When `max_reruns` trials cannot meet the tolerance (the specimen runs
+  /// away faster than the platen can follow within one interval) the interval is halved and
+  /// tried again, down to `min_interval`; the next intervals grow back to `interval`.
+  template <class Sim, class Rig>
+  void advance(Sim& s, Rig& r) {
+    const std::uint64_t shortest = min_interval ? min_interval : std::max<std::uint64_t>(1, interval / 64);
+    if (current_ == 0) current_ = interval;
+    for (std::uint64_t len = current_;; len /= 2) {
+      if (try_interval(s, r, len)) {
+        current_ = std::min(interval, 2 * len);
+        return;
+      }
+      if (len / 2 < shortest) {
+        std::ostringstream m;
+        m << "rollback control: no platen rate in [-" << max_velocity << ", " << max_velocity
+          << "] m/s keeps the feedback within " << tolerance * 100 << "% at t = " << s.st.time
+          << " s, even over " << len << " steps (" << max_reruns
+          << " trials each); raise max_velocity, max_reruns or tolerance";
+        throw control_error(m.str());
+      }
+    }
+  }
+
+private:
+  std::uint64_t current_ = 0;
+
+  template <class Sim, class Rig>
+  bool try_interval(Sim& s, Rig& r, std::uint64_t steps) {
+    const auto saved = snapshot(s);
+    const std::size_t points = r.curve.size();
+    const double T = static_cast<double>(steps) * s.dt;
+    const double y_start = feedback(s, r);
+    const double goal = target(s.st.time + T);
+    const double scale = std::max(std::abs(goal), rate * T);
+    double v = velocity;
+    if (response > 0) v = std::clamp((goal - y_start) / (response * T), -max_velocity, max_velocity);
+    double v_prev = 0, f_prev = 0;
+    bool have_prev = false;
+    for (int trial = 0;; ++trial) {
+      r.set_platen_velocity(s, v);
+      r.advance(s, steps);
+      const double y_end = feedback(s, r);
+      const double f = y_end - goal;
+      if (on_trial) on_trial(s.st.time - T, trial, v, f / scale);
+      if (std::abs(f) <= tolerance * scale) {
+        max_error = std::max(max_error, std::abs(f) / scale);
+        if (v != 0) response = (y_end - y_start) / (v * T);
+        if (!(response > 0)) response = 0;  // past the peak: fall back to the secant next time
+        velocity = v;
+        ++r.intervals;
+        return true;
+      }
+      restore(s, saved);
+      r.truncate(points);
+      ++r.reruns;
+      r.rerun_steps += steps;
+      if (trial + 1 >= max_reruns) return false;
+      // Next rate: secant on the two latest trials, else the response seen in this trial.
+      double next;
+      if (have_prev && f != f_prev) {
+        next = v - f * (v - v_prev) / (f - f_prev);
+      } else {
+        const double resp = v != 0 ? (y_end - y_start) / (v * T) : 0.0;
+        next = resp > 0 ? (goal - y_start) / (resp * T) : v - std::copysign(0.5 * std::max(std::abs(v), 1e-3), f);
+      }
+      v_prev = v;
+      f_prev = f;
+      have_prev = true;
+      v = std::clamp(next, -max_velocity, max_velocity);
+    }
+  }
+};
+
+}  // namespace rockdem::control

@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// @brief The loading rig of a compression test: two platens, the gauges, and the recorder of
+/// the curve. Controllers move the top platen through it; measurements read through it.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "rockdem/measure/curve.hpp"
+#include "rockdem/measure/gauges.hpp"
+#include "rockdem/sim/step.hpp"
+
+namespace rockdem::lab {
+
+/// @brief Platens, gauges and the recorded curve of one test on simulation<M>.
+template <class M>
+struct rig {
+  std::size_t bottom = 0, top = 1;  ///< platen indices; the top one moves
+  double width = 0, height = 0;     ///< specimen size, m
+  double top0 = 0;                  ///< initial top platen position (y), m
+  measure::region_gauges gauges;
+  bool local = false;               ///< record the 3 x 3 local strains too
+  std::array<measure::region_gauges, 9> local_gauges{};
+  std::uint64_t record_every = 100; ///< steps between recorded points
+  std::vector<measure::curve_point> curve;
+  std::vector<std::array<double, 9>> local_axial;  ///< local axial strains at each point
+  std::uint64_t intervals = 0, reruns = 0, rerun_steps = 0;
+
+  double axial_strain(const simulation<M>& s) const { return gauges.axial_strain(s.st.particles.x); }
+  double radial_strain(const simulation<M>& s) const {
+    return gauges.radial_strain(s.st.particles.x);
+  }
+  /// @brief Axial stress = total force on the upper platen / width (section 3.2), Pa.
+  double axial_stress(const simulation<M>& s) const { return s.st.walls[top].force.y() / width; }
+  /// @brief Loading speed of the top platen, m/s, positive downwards (compressing).
+  double platen_velocity(const simulation<M>& s) const { return -s.st.walls[top].velocity.y(); }
+  void set_platen_velocity(simulation<M>& s, double v) const {
+    s.st.walls[top].velocity = vec2(0.0, -v);
+  }
+  double platen_displacement(const simulation<M>& s) const {
+    return top0 - s.st.walls[top].point.y();
+  }
+
+  measure::curve_point point(const simulation<M>& s) const {
+    measure::curve_point p;
+    p.step = s.st.step;
+    p.time = s.st.time;
+    p.axial_strain = axial_strain(s);
+    p.radial_strain = radial_strain(s);
+    p.axial_stress = axial_stress(s);
+    p.platen_velocity = platen_velocity(s);
+    p.platen_displacement = platen_displacement(s);
+    if constexpr (M::log_type::enabled) {
+      p.tensile_cracks = s.st.log.tensile;
+      p.shear_cracks = s.st.log.shear;
+      p.ae_energy = s.st.log.energy;
+    }
+    return p;
+  }
+
+  void record(const simulation<M>& s) {
+    curve.push_back(point(s));
+    if (local) {
+      std::array<double, 9> e{};
+      for (int k = 0; k < 9; ++k) e[k] = local_gauges[k].axial_strain(s.st.particles.x);
+      local_axial.push_back(e);
+    }
+  }
+  /// @brief Drop the points recorded after the first `n` (a rolled-back interval).
+  void truncate(std::size_t n) {
+    curve.resize(n);
+    if (local) local_axial.resize(n);
+  }
+
+  /// @brief Run `n` steps, recording every `record_every`-th.
+  void advance(simulation<M>& s, std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) {
+      step(s);
+      if (s.st.step % record_every == 0) record(s);
+    }
+  }
+};
+
+}  // namespace rockdem::lab

@@ -1,0 +1,157 @@
+#pragma once
+/// @file
+/// @brief The uniaxial compression test of section 3.2 (Fig 5): a packed rectangle between a
+/// fixed bottom platen and a top platen driven by a loading controller, with gauges and
+/// crack log, run until the stress has fallen well below its peak.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "rockdem/lab/rig.hpp"
+#include "rockdem/measure/curve.hpp"
+#include "rockdem/sim/build.hpp"
+#include "rockdem/specimen/constructive_packing.hpp"
+
+namespace rockdem::lab {
+
+/// @brief The specimen of a compression test (Table 2 defaults).
+struct specimen_options {
+  double width = 0.051;    ///< m
+  double height = 0.143;   ///< m
+  std::size_t particles = 0;  ///< 0: the paper's radii; else radii scaled to give about this many
+  double r_min = 0.3e-3;   ///< m (used when particles = 0)
+  double r_max = 0.6e-3;   ///< m (used when particles = 0; the ratio is kept when scaling)
+  std::uint64_t seed = 1;
+
+  void validate() const {
+    require_positive("width", width);
+    require_positive("height", height);
+    require_positive("r_min", r_min);
+    if (!(r_max >= r_min)) detail::throw_range("r_max", r_max, "[r_min, inf)");
+  }
+  /// @brief The radii actually used.
+  std::pair<double, double> radii() const {
+    if (particles == 0) return {r_min, r_max};
+    return specimen::radii_for_count(width * height, particles, r_max / r_min);
+  }
+};
+
+/// @brief A packed specimen with the time it took.
+struct packed_specimen {
+  specimen::packing packing;
+  specimen::packing_stats stats{};
+  double seconds = 0;
+  double r_min = 0, r_max = 0;
+};
+
+inline packed_specimen pack_rectangle(const specimen_options& o) {
+  o.validate();
+  packed_specimen p;
+  std::tie(p.r_min, p.r_max) = o.radii();
+  const auto t0 = std::chrono::steady_clock::now();
+  p.packing = specimen::pack(specimen::rectangle{o.width, o.height},
+                             specimen::packing_params{p.r_min, p.r_max, o.seed});
+  p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  p.stats = specimen::stats(p.packing);
+  return p;
+}
+
+/// @brief The simulation and rig of a compression test, ready to load.
+template <class M>
+struct compression_test {
+  simulation<M> sim;
+  lab::rig<M> rig;
+};
+
+/// @brief Build a compression test: every touching pair bonded (section 4.1), platens touching
+/// the lowest and highest particles, gauges at 90% span (Fig 5). `platen` gives the platen
+/// material (Table 2: steel, E 200 GPa, nu 0.3, friction 0.3).
+template <class M>
+compression_test<M> make_compression_test(const specimen::packing& pk, double width,
+                                          double height, const laws<M>& law,
+                                          const settings& cfg,
+                                          const boundary::platen& platen = {},
+                                          std::uint64_t record_every = 100, bool local = false) {
+  specimen_input in{pk.x, pk.y, pk.r, {}};
+  if constexpr (M::has_bonds) in.bonds = pk.bonds;
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < pk.r.size(); ++i) {
+    lo = std::min(lo, pk.y[i] - pk.r[i]);
+    hi = std::max(hi, pk.y[i] + pk.r[i]);
+  }
+  boundary::platen bottom = platen, top = platen;
+  bottom.point = vec2(0.0, lo);
+  bottom.normal = vec2(0.0, 1.0);
+  bottom.velocity = vec2::Zero();
+  top.point = vec2(0.0, hi);
+  top.normal = vec2(0.0, -1.0);
+  top.velocity = vec2::Zero();
+  compression_test<M> t{make_simulation<M>(in, {bottom, top}, law, cfg), {}};
+  auto& r = t.rig;
+  r.bottom = 0;
+  r.top = 1;
+  r.width = width;
+  r.height = height;
+  r.top0 = hi;
+  r.record_every = record_every;
+  const auto& x = t.sim.st.particles.x;
+  r.gauges = measure::place_gauges(x, 0.0, 0.0, width, height);
+  r.local = local;
+  if (local) r.local_gauges = measure::place_local_gauges(x, 0.0, 0.0, width, height);
+  r.record(t.sim);
+  return t;
+}
+
+/// @brief When to stop a compression test.
+struct stop_options {
+  double post_peak_fraction = 0.5;  ///< stop once the stress falls below this fraction of the peak
+  double min_peak_stress = 1e6;     ///< Pa: a peak must exceed this to count
+  double min_crack_fraction = 0.02; ///< and the specimen must have broken this fraction of bonds
+  double max_axial_strain = 0.02;   ///< stop at this axial strain whatever happens
+  std::uint64_t max_steps = 50'000'000;
+
+  void validate() const {
+    require_open("post_peak_fraction", post_peak_fraction, 0.0, 1.0);
+    require_positive("max_axial_strain", max_axial_strain);
+  }
+};
+
+/// @brief Why a test ended.
+enum class stop_reason { post_peak, max_strain, max_steps };
+
+inline const char* to_string(stop_reason r) {
+  switch (r) {
+    case stop_reason::post_peak: return "post_peak";
+    case stop_reason::max_strain: return "max_axial_strain";
+    default: return "max_steps";
+  }
+}
+
+/// @brief Drive the test with `controller` until a stop criterion; `progress(sim, rig)` is
+/// called after every control interval.
+template <class M, class Controller, class Progress>
+stop_reason run_compression(compression_test<M>& t, Controller& controller,
+                            const stop_options& stop, Progress&& progress) {
+  stop.validate();
+  auto& sim = t.sim;
+  auto& r = t.rig;
+  controller.start(sim, r);
+  double peak = 0;
+  const double bonds0 = static_cast<double>(sim.st.bonds.size());
+  for (;;) {
+    controller.advance(sim, r);
+    progress(static_cast<const simulation<M>&>(sim), static_cast<const lab::rig<M>&>(r));
+    for (const auto& p : r.curve) peak = std::max(peak, p.axial_stress);
+    const auto& last = r.curve.back();
+    const double broken = static_cast<double>(sim.st.broken);
+    if (peak > stop.min_peak_stress && last.axial_stress < stop.post_peak_fraction * peak &&
+        broken >= stop.min_crack_fraction * bonds0)
+      return stop_reason::post_peak;
+    if (last.axial_strain > stop.max_axial_strain) return stop_reason::max_strain;
+    if (sim.st.step >= stop.max_steps) return stop_reason::max_steps;
+  }
+}
+
+}  // namespace rockdem::lab

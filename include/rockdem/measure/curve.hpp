@@ -1,0 +1,107 @@
+#pragma once
+/// @file
+/// @brief The stress-strain curve and what is read off it: UCS, secant Young's modulus and
+/// Poisson's ratio (section 3.1: between the stress at radial strain -0.01% and at 50% of the
+/// peak), and whether the curve is Class I or Class II (Fig 1).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rockdem/core/error.hpp"
+
+namespace rockdem::measure {
+
+/// @brief One recorded point of a test.
+struct curve_point {
+  std::uint64_t step = 0;
+  double time = 0;                ///< s
+  double axial_strain = 0;        ///< eq 25, positive in shortening
+  double radial_strain = 0;       ///< eq 26, negative when the specimen widens
+  double axial_stress = 0;        ///< Pa, positive in compression
+  double platen_velocity = 0;     ///< m/s, positive when loading
+  double platen_displacement = 0; ///< m, positive when loading
+  std::uint64_t tensile_cracks = 0;
+  std::uint64_t shear_cracks = 0;
+  double ae_energy = 0;           ///< cumulative eq 15 energy, J/m
+};
+
+enum class behaviour { class_I, class_II };
+
+inline const char* to_string(behaviour b) { return b == behaviour::class_I ? "class_I" : "class_II"; }
+
+/// @brief Index of the peak stress.
+inline std::size_t peak_index(const std::vector<curve_point>& c) {
+  if (c.empty()) throw parameter_error("curve: no points");
+  return static_cast<std::size_t>(
+      std::max_element(c.begin(), c.end(),
+                       [](const auto& a, const auto& b) { return a.axial_stress < b.axial_stress; }) -
+      c.begin());
+}
+
+/// @brief Secant elastic constants of section 3.1.
+struct elastic_constants {
+  double youngs_modulus = 0;  ///< Pa
+  double poissons_ratio = 0;
+  double stress_low = 0, stress_high = 0;  ///< the two stresses of the secant, Pa
+};
+
+namespace detail {
+/// Linear interpolation of point fields at parameter s between points i-1 and i.
+inline curve_point lerp(const curve_point& a, const curve_point& b, double s) {
+  curve_point p = a;
+  p.axial_strain = a.axial_strain + s * (b.axial_strain - a.axial_strain);
+  p.radial_strain = a.radial_strain + s * (b.radial_strain - a.radial_strain);
+  p.axial_stress = a.axial_stress + s * (b.axial_stress - a.axial_stress);
+  return p;
+}
+}  // namespace detail
+
+/// @brief E and nu as secants between the point where the radial strain first reaches
+/// `radial_threshold` (paper: -0.01% = -1e-4) and the point where the stress first reaches
+/// `fraction` (paper: 0.5) of the peak, both on the pre-peak branch, linearly interpolated.
+inline elastic_constants secant_moduli(const std::vector<curve_point>& c,
+                                       double radial_threshold = -1e-4, double fraction = 0.5) {
+  const std::size_t ip = peak_index(c);
+  const double target = fraction * c[ip].axial_stress;
+  std::optional<curve_point> lo, hi;
+  for (std::size_t i = 1; i <= ip; ++i) {
+    const auto &a = c[i - 1], &b = c[i];
+    if (!lo && b.radial_strain <= radial_threshold && a.radial_strain > radial_threshold)
+      lo = detail::lerp(a, b, (radial_threshold - a.radial_strain) / (b.radial_strain - a.radial_strain));
+    if (!hi && b.axial_stress >= target && a.axial_stress < target)
+      hi = detail::lerp(a, b, (target - a.axial_stress) / (b.axial_stress - a.axial_stress));
+  }
+  if (!lo) throw parameter_error("secant moduli: the radial strain never reaches -0.01% before the peak");
+  if (!hi) throw parameter_error("secant moduli: the stress never reaches 50% of the peak");
+  if (!(hi->axial_strain > lo->axial_strain))
+    throw parameter_error(
+        "secant moduli: the radial strain reaches -0.01% only after 50% of the peak stress");
+  elastic_constants e;
+  const double de1 = hi->axial_strain - lo->axial_strain;
+  e.youngs_modulus = (hi->axial_stress - lo->axial_stress) / de1;
+  e.poissons_ratio = -(hi->radial_strain - lo->radial_strain) / de1;
+  e.stress_low = lo->axial_stress;
+  e.stress_high = hi->axial_stress;
+  return e;
+}
+
+/// @brief Class I or II from the curve alone (Fig 1): Class II when, after the peak, the axial
+/// strain falls back (by more than `tolerance` of the peak strain) while the stress falls below
+/// `drop` of the peak; Class I when the axial strain keeps growing.
+inline behaviour classify(const std::vector<curve_point>& c, double tolerance = 0.02,
+                          double drop = 0.95) {
+  const std::size_t ip = peak_index(c);
+  const double eps_peak = c[ip].axial_strain;
+  const double s_peak = c[ip].axial_stress;
+  double eps_min = eps_peak;
+  for (std::size_t i = ip; i < c.size(); ++i)
+    if (c[i].axial_stress < drop * s_peak) eps_min = std::min(eps_min, c[i].axial_strain);
+  return eps_peak - eps_min > tolerance * std::abs(eps_peak) ? behaviour::class_II
+                                                              : behaviour::class_I;
+}
+
+}  // namespace rockdem::measure
