@@ -1,0 +1,84 @@
+# rockdem: header-only C++20 bonded-particle DEM of rock.
+#
+# The library is one INTERFACE target, rockdem::rockdem, whose only usage requirements are the
+# include path, C++20 and Eigen. Tests, examples and benchmarks are built only when rockdem is the
+# top-level project; their warning and sanitizer flags live on helper targets that only they link,
+# so nothing here changes a user's global flags.
+cmake_minimum_required(VERSION 3.21) # PROJECT_IS_TOP_LEVEL
+project(rockdem VERSION 0.1.0 LANGUAGES CXX)
+
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (default Release)" FORCE)
+  set_property(CACHE CMAKE_BUILD_TYPE PROPERTY STRINGS Debug Release RelWithDebInfo MinSizeRel)
+endif()
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_CXX_EXTENSIONS OFF) # -std=c++20 for our own targets, not gnu++20
+endif()
+
+option(ROCKDEM_BUILD_TESTS "Build the rockdem tests" ${PROJECT_IS_TOP_LEVEL})
+option(ROCKDEM_BUILD_EXAMPLES "Build the rockdem examples" ${PROJECT_IS_TOP_LEVEL})
+option(ROCKDEM_BUILD_BENCHMARKS "Build the rockdem benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(ROCKDEM_SANITIZE "Build rockdem's tests and examples with ASan and UBSan" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# --- the library ----------------------------------------------------------------------------------
+add_library(rockdem INTERFACE)
+add_library(rockdem::rockdem ALIAS rockdem)
+target_include_directories(rockdem INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(rockdem INTERFACE cxx_std_20)
+target_link_libraries(rockdem INTERFACE Eigen3::Eigen)
+
+# --- install and package config -------------------------------------------------------------------
+set(ROCKDEM_INSTALL_CMAKEDIR "lib/cmake/rockdem")
+install(TARGETS rockdem EXPORT rockdemTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT rockdemTargets NAMESPACE rockdem:: DESTINATION ${ROCKDEM_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/rockdemConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/rockdemConfig.cmake
+  INSTALL_DESTINATION ${ROCKDEM_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rockdemConfigVersion.cmake
+  VERSION ${PROJECT_VERSION}
+  COMPATIBILITY SameMajorVersion
+  ARCH_INDEPENDENT) # header-only: the package fits any architecture
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/rockdemConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/rockdemConfigVersion.cmake
+  DESTINATION ${ROCKDEM_INSTALL_CMAKEDIR})
+
+# --- our own targets: tests, examples, benchmarks -------------------------------------------------
+if(ROCKDEM_BUILD_TESTS OR ROCKDEM_BUILD_EXAMPLES OR ROCKDEM_BUILD_BENCHMARKS)
+  # Warnings for rockdem's own executables only (never exported, never on users).
+  add_library(rockdem_warnings INTERFACE)
+  target_compile_options(rockdem_warnings INTERFACE
+    $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic>
+    $<$<CXX_COMPILER_ID:MSVC>:/W4>)
+
+  # ASan + UBSan for tests and examples when ROCKDEM_SANITIZE is on; empty otherwise.
+  add_library(rockdem_sanitizers INTERFACE)
+  if(ROCKDEM_SANITIZE)
+    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+      message(FATAL_ERROR "ROCKDEM_SANITIZE needs GCC or Clang (got ${CMAKE_CXX_COMPILER_ID})")
+    endif()
+    set(_rockdem_san -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                     -fno-omit-frame-pointer)
+    target_compile_options(rockdem_sanitizers INTERFACE ${_rockdem_san})
+    target_link_options(rockdem_sanitizers INTERFACE ${_rockdem_san})
+  endif()
+endif()
+
+if(ROCKDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROCKDEM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(ROCKDEM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,194 @@
+// Compile-time tests of the policy concepts (shape, bond, contact, damping, integrate), both ways:
+// every shipped model satisfies its concept, and near misses (one member missing or of the wrong
+// type) do not. Then the zero-cost promises: a frictionless, bondless scene stores no tangential
+// history, no bond list and no rotational state. The static_asserts fail the build; the test case
+// repeats the layout facts at run time so that ctest reports them.
+#include <rockdem/rockdem.hpp>
+
+#include <doctest/doctest.h>
+
+#include <optional>
+#include <type_traits>
+
+// A named namespace: the probe types' members are never used, and at namespace scope with
+// external linkage no compiler warns about that.
+namespace rockdem_concept_probes {
+
+using namespace rockdem;
+
+// --- Shape -----------------------------------------------------------------------------------
+static_assert(shape::Shape<shape::disk>);
+static_assert(!shape::Shape<int>);
+struct shape_no_inertia {
+  static constexpr int dimension = 2;
+  static double mass(double, double) { return 1; }
+};
+struct shape_float_mass {
+  static constexpr int dimension = 2;
+  static float mass(double, double) { return 1; }
+  static double inertia(double, double) { return 1; }
+};
+struct shape_no_dimension {
+  static double mass(double, double) { return 1; }
+  static double inertia(double, double) { return 1; }
+};
+static_assert(!shape::Shape<shape_no_inertia>);
+static_assert(!shape::Shape<shape_float_mass>);
+static_assert(!shape::Shape<shape_no_dimension>);
+
+// --- BondLaw ---------------------------------------------------------------------------------
+static_assert(bond::BondLaw<bond::timoshenko_beam>);
+static_assert(bond::BondLaw<bond::none>);
+static_assert(!bond::BondLaw<int>);
+static_assert(!bond::BondLaw<contact::hertz_line<>>);  // a contact law is not a bond law
+// A complete bond law, then variants that each break one requirement.
+struct bond_ok {
+  static constexpr bool has_bonds = true;
+  static constexpr bool uses_rotation = false;
+  struct state_type {};
+  void validate() const {}
+  state_type make_state(double, double, double) const { return {}; }
+  bond::force update(state_type&, const bond::kinematics&, double) const { return {}; }
+  std::optional<bond::crack> check_failure(const state_type&, const bond::force&) const {
+    return std::nullopt;
+  }
+  double normal_stiffness(const state_type&) const { return 0; }
+  double shear_stiffness(const state_type&) const { return 0; }
+  double rotational_stiffness(const state_type&) const { return 0; }
+  double strain_energy(const state_type&, double) const { return 0; }
+};
+static_assert(bond::BondLaw<bond_ok>);
+struct bond_update_returns_double : bond_ok {
+  double update(state_type&, const bond::kinematics&, double) const { return 0; }
+};
+struct bond_failure_returns_bool : bond_ok {
+  bool check_failure(const state_type&, const bond::force&) const { return false; }
+};
+struct bond_state_mismatch : bond_ok {
+  int make_state(double, double, double) const { return 0; }
+};
+struct bond_no_flags {
+  struct state_type {};
+  void validate() const {}
+  state_type make_state(double, double, double) const { return {}; }
+  bond::force update(state_type&, const bond::kinematics&, double) const { return {}; }
+  std::optional<bond::crack> check_failure(const state_type&, const bond::force&) const {
+    return std::nullopt;
+  }
+  double normal_stiffness(const state_type&) const { return 0; }
+  double shear_stiffness(const state_type&) const { return 0; }
+  double rotational_stiffness(const state_type&) const { return 0; }
+  double strain_energy(const state_type&, double) const { return 0; }
+};
+static_assert(!bond::BondLaw<bond_update_returns_double>);
+static_assert(!bond::BondLaw<bond_failure_returns_bool>);
+static_assert(!bond::BondLaw<bond_state_mismatch>);
+static_assert(!bond::BondLaw<bond_no_flags>);
+
+// --- ContactLaw ------------------------------------------------------------------------------
+static_assert(contact::ContactLaw<contact::hertz_line<contact::coulomb>>);
+static_assert(contact::ContactLaw<contact::hertz_line<contact::frictionless>>);
+static_assert(contact::ContactLaw<contact::linear_spring<contact::coulomb>>);
+static_assert(contact::ContactLaw<contact::linear_spring<contact::frictionless>>);
+static_assert(contact::ContactLaw<contact::none>);
+static_assert(!contact::ContactLaw<int>);
+static_assert(!contact::ContactLaw<bond::timoshenko_beam>);  // a bond law is not a contact law
+// Near misses: derived from a real law, with one member hidden or retyped.
+struct contact_update_returns_double : contact::linear_spring<> {
+  double update(state_type&, double, double, double) const { return 0; }
+};
+struct contact_energy_returns_void : contact::linear_spring<> {
+  void strain_energy(const state_type&, double) const {}
+};
+struct contact_no_wall_state {
+  struct state_type {};
+  static constexpr bool has_contacts = true;
+  static constexpr bool uses_rotation = false;
+  void validate() const {}
+  state_type make_state(double, double) const { return {}; }
+};
+static_assert(!contact::ContactLaw<contact_update_returns_double>);
+static_assert(!contact::ContactLaw<contact_energy_returns_void>);
+static_assert(!contact::ContactLaw<contact_no_wall_state>);
+
+// --- Damper ----------------------------------------------------------------------------------
+static_assert(damping::Damper<damping::critical_viscous<damping::semi_implicit>>);
+static_assert(damping::Damper<damping::critical_viscous<damping::explicit_forward>>);
+static_assert(damping::Damper<damping::local_cundall>);
+static_assert(damping::Damper<damping::none>);
+static_assert(!damping::Damper<int>);
+struct damper_no_local_factor {
+  static constexpr bool viscous = true, local = false, implicit = false;
+  void validate() const {}
+  double coefficient(double, double) const { return 0; }
+};
+struct damper_coefficient_returns_int {
+  static constexpr bool viscous = true, local = false, implicit = false;
+  void validate() const {}
+  int coefficient(double, double) const { return 0; }
+  double local_factor() const { return 0; }
+};
+struct damper_no_flags {
+  void validate() const {}
+  double coefficient(double, double) const { return 0; }
+  double local_factor() const { return 0; }
+};
+static_assert(!damping::Damper<damper_no_local_factor>);
+static_assert(!damping::Damper<damper_coefficient_returns_int>);
+static_assert(!damping::Damper<damper_no_flags>);
+
+// --- Integrator ------------------------------------------------------------------------------
+static_assert(integrate::Integrator<integrate::leapfrog>);
+static_assert(!integrate::Integrator<int>);
+struct integrator_no_name {
+  static constexpr int order = 2;
+};
+struct integrator_no_order {
+  static constexpr const char* name = "x";
+};
+static_assert(!integrate::Integrator<integrator_no_name>);
+static_assert(!integrate::Integrator<integrator_no_order>);
+
+// --- zero-cost layouts -----------------------------------------------------------------------
+using granular = model<bond::none, contact::hertz_line<contact::frictionless>, damping::none>;
+static_assert(!granular::rotational);
+static_assert(!granular::has_bonds && granular::has_contacts && !granular::tangential);
+static_assert(sizeof(contact_record<granular>) == 2 * sizeof(index_t) + sizeof(double));
+static_assert(std::is_empty_v<decltype(state<granular>::bonds)>);
+static_assert(sizeof(particle_store<false>) < sizeof(particle_store<true>));
+static_assert(std::is_same_v<decltype(state<granular>::particles), particle_store<false>>);
+static_assert(std::is_empty_v<rotation_fields<false>>);
+// Friction adds exactly its tangential spring force to a contact.
+using frictional = model<bond::none, contact::hertz_line<contact::coulomb>, damping::none>;
+static_assert(frictional::rotational);
+static_assert(sizeof(contact_record<frictional>) == 2 * sizeof(index_t) + 2 * sizeof(double));
+// Bond records carry dashpots only with a viscous damper (eq 6-7).
+using beam_undamped = model<bond::timoshenko_beam, contact::none, damping::none>;
+static_assert(sizeof(bond_record<beam_undamped>) ==
+              2 * sizeof(index_t) + sizeof(bond::timoshenko_beam::state_type));
+static_assert(sizeof(bond_record<paper_model>) ==
+              sizeof(bond_record<beam_undamped>) + 2 * sizeof(double));
+static_assert(sizeof(bond::timoshenko_beam::state_type) == 48);
+// A bond-only scene has no contact lists.
+static_assert(std::is_empty_v<decltype(state<beam_undamped>::contacts)>);
+static_assert(std::is_empty_v<decltype(state<beam_undamped>::wall_contacts)>);
+// The paper's model has every effect.
+static_assert(paper_model::rotational && paper_model::has_bonds && paper_model::has_contacts &&
+              paper_model::tangential && paper_model::implicit_damping);
+static_assert(!model<bond::timoshenko_beam, contact::hertz_line<>,
+                     damping::critical_viscous<damping::explicit_forward>>::implicit_damping);
+
+}  // namespace rockdem_concept_probes
+
+using namespace rockdem_concept_probes;
+
+TEST_CASE("zero-cost layouts of a frictionless, bondless scene") {
+  CHECK(sizeof(contact_record<granular>) == 2 * sizeof(index_t) + sizeof(double));
+  CHECK(std::is_empty_v<decltype(state<granular>::bonds)>);
+  CHECK_FALSE(granular::rotational);
+  CHECK(sizeof(particle_store<false>) < sizeof(particle_store<true>));
+  MESSAGE("sizeof contact_record: frictionless "
+          << sizeof(contact_record<granular>) << ", Coulomb " << sizeof(contact_record<frictional>)
+          << "; particle_store<false> " << sizeof(particle_store<false>) << ", <true> "
+          << sizeof(particle_store<true>));
+}
