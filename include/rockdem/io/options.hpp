@@ -264,8 +264,8 @@ public:
         for (std::size_t q = 0; q < e.choices.size(); ++q) u << (q ? "|" : "") << e.choices[q];
         u << ")";
       } else if (e.k != kind::text) {
-        u << " (" << (e.open_lo ? "(" : "[") << detail::format_value(e.lo) << ", "
-          << detail::format_value(e.hi) << "])";
+        u << " (" << (e.open_lo ? "(" : "[") << rockdem::detail::format_value(e.lo) << ", "
+          << rockdem::detail::format_value(e.hi) << "])";
       }
       u << "\n";
     }
@@ -301,7 +301,7 @@ private:
   }
   static std::string current(const entry& e) {
     switch (e.k) {
-      case kind::real: return detail::format_value(*e.d);
+      case kind::real: return rockdem::detail::format_value(*e.d);
       case kind::integer: return std::to_string(*e.i);
       default: return *e.s;
     }
@@ -310,9 +310,9 @@ private:
     if (!std::isfinite(v)) throw parameter_error(where + ": value must be finite");
     const bool below = e.open_lo ? !(v > e.lo) : !(v >= e.lo);
     if (below || !(v <= e.hi))
-      throw parameter_error(where + " = " + detail::format_value(v) +
+      throw parameter_error(where + " = " + rockdem::detail::format_value(v) +
                             " is outside the allowed range " + (e.open_lo ? "(" : "[") +
-                            detail::format_value(e.lo) + ", " + detail::format_value(e.hi) + "]");
+                            rockdem::detail::format_value(e.lo) + ", " + rockdem::detail::format_value(e.hi) + "]");
     if (e.k == kind::integer) {
       if (v != std::floor(v)) throw parameter_error(where + " must be an integer");
       *e.i = static_cast<std::int64_t>(v);
