@@ -131,7 +131,10 @@ void bond_pass(simulation<M>& sim) {
     auto& p = st.particles;
     auto& w = sim.work;
     const auto& law = sim.law.bond;
-    const double dt = sim.dt;
+    // The rate-form springs (eq 2-3) add the motion from x(n-1) to x(n), v(n-1/2) dt. The bonds
+    // form at x(0), so at the first step there is no earlier motion to add: the velocities given
+    // at the start are v(-1/2) only for the integrator.
+    const double dt = st.step == 0 ? 0.0 : sim.dt;
     constexpr bool rot = M::rotational;
     constexpr bool viscous = M::damper::viscous;
     constexpr bool implicit = M::implicit_damping;
