@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// @brief Umbrella header: the whole core (needs Eigen only).
+/// @brief Umbrella header: the core, the laboratory and the writers (Eigen and the standard
+/// library only; the Boost.Odeint adapter, integrate/external/odeint.hpp, is separate).
 
 #include "rockdem/bond/none.hpp"
 #include "rockdem/bond/timoshenko_beam.hpp"
@@ -9,6 +10,23 @@
 #include "rockdem/contact/linear_spring.hpp"
 #include "rockdem/contact/none.hpp"
 #include "rockdem/core/error.hpp"
+#include "rockdem/control/axial_strain.hpp"
+#include "rockdem/control/concepts.hpp"
+#include "rockdem/control/feedback.hpp"
+#include "rockdem/control/rollback.hpp"
+#include "rockdem/control/servo.hpp"
+#include "rockdem/io/atomic_file.hpp"
+#include "rockdem/io/checkpoint.hpp"
+#include "rockdem/io/csv.hpp"
+#include "rockdem/io/json.hpp"
+#include "rockdem/io/options.hpp"
+#include "rockdem/io/svg.hpp"
+#include "rockdem/io/vtk.hpp"
+#include "rockdem/lab/rig.hpp"
+#include "rockdem/lab/ucs.hpp"
+#include "rockdem/measure/curve.hpp"
+#include "rockdem/measure/gauges.hpp"
+#include "rockdem/specimen/constructive_packing.hpp"
 #include "rockdem/core/particles.hpp"
 #include "rockdem/core/types.hpp"
 #include "rockdem/damping/critical_viscous.hpp"

@@ -39,6 +39,7 @@ struct crack {
   double sigma = 0;          ///< eq 13 normal stress at failure, Pa (negative: tension)
   double tau = 0;            ///< eq 14 shear stress at failure, Pa
   double energy = 0;         ///< eq 15 AE energy, J/m
+  bool operator==(const crack&) const = default;
 };
 
 }  // namespace rockdem::bond

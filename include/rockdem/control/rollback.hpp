@@ -33,7 +33,13 @@ struct rollback {
   std::uint64_t interval = 20000;   ///< steps per interval (paper: 20000)
   double tolerance = 0.05;          ///< relative error allowed at the end of an interval
   int max_reruns = 12;              ///< trials per interval length before halving it
-  std::uint64_t min_interval = 0;   ///< shortest interval when halving; 0 = interval / 64
+  std::uint64_t min_interval = 0;   ///< shortest interval when halving; 0 = interval / 8
+  /// @brief When even the shortest interval misses the tolerance: accept its best trial and go on
+  /// (counted in `misses`), or stop with control_error. The run also stops once `max_misses`
+  /// intervals have been accepted out of tolerance.
+  bool accept_best = true;
+  std::uint64_t max_misses = 50;
+  std::uint64_t misses = 0;          ///< intervals accepted out of tolerance
   double max_velocity = 0.5;        ///< m/s, both directions
   double initial_velocity = 0.05;   ///< m/s, the first interval's first trial
 
@@ -70,19 +76,22 @@ struct rollback {
   /// tried again, down to `min_interval`; the next intervals grow back to `interval`.
   template <class Sim, class Rig>
   void advance(Sim& s, Rig& r) {
-    const std::uint64_t shortest = min_interval ? min_interval : std::max<std::uint64_t>(1, interval / 64);
+    const std::uint64_t shortest = min_interval ? min_interval : std::max<std::uint64_t>(1, interval / 8);
     if (current_ == 0) current_ = interval;
     for (std::uint64_t len = current_;; len /= 2) {
-      if (try_interval(s, r, len)) {
+      const bool last = len / 2 < shortest;
+      if (try_interval(s, r, len, last && accept_best)) {
         current_ = std::min(interval, 2 * len);
         return;
       }
-      if (len / 2 < shortest) {
+      if (last) {
         std::ostringstream m;
         m << "rollback control: no platen rate in [-" << max_velocity << ", " << max_velocity
           << "] m/s keeps the feedback within " << tolerance * 100 << "% at t = " << s.st.time
           << " s, even over " << len << " steps (" << max_reruns
-          << " trials each); raise max_velocity, max_reruns or tolerance";
+          << " trials each)";
+        if (accept_best) m << " and " << misses - 1 << " intervals were already accepted out of tolerance (max_misses " << max_misses << ")";
+        m << "; raise max_velocity, max_reruns, max_misses or tolerance, or lower the rate";
         throw control_error(m.str());
       }
     }
@@ -92,7 +101,7 @@ private:
   std::uint64_t current_ = 0;
 
   template <class Sim, class Rig>
-  bool try_interval(Sim& s, Rig& r, std::uint64_t steps) {
+  bool try_interval(Sim& s, Rig& r, std::uint64_t steps, bool take_best) {
     const auto saved = snapshot(s);
     const std::size_t points = r.curve.size();
     const double T = static_cast<double>(steps) * s.dt;
@@ -103,6 +112,7 @@ private:
     if (response > 0) v = std::clamp((goal - y_start) / (response * T), -max_velocity, max_velocity);
     double v_prev = 0, f_prev = 0;
     bool have_prev = false;
+    double best_v = v, best_f = INFINITY;
     for (int trial = 0;; ++trial) {
       r.set_platen_velocity(s, v);
       r.advance(s, steps);
@@ -117,11 +127,20 @@ private:
         ++r.intervals;
         return true;
       }
+      if (std::abs(f) < std::abs(best_f)) best_v = v, best_f = f;
       restore(s, saved);
       r.truncate(points);
       ++r.reruns;
       r.rerun_steps += steps;
-      if (trial + 1 >= max_reruns) return false;
+      if (trial + 1 >= max_reruns) {
+        if (!take_best || ++misses > max_misses) return false;
+        // Out of tolerance at the shortest interval: take the best rate found and go on.
+        r.set_platen_velocity(s, best_v);
+        r.advance(s, steps);
+        velocity = best_v;
+        ++r.intervals;
+        return true;
+      }
       // Next rate: secant on the two latest trials, else the response seen in this trial.
       double next;
       if (have_prev && f != f_prev) {

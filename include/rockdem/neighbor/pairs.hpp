@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -81,12 +82,14 @@ public:
     vec2 lo = x[0], hi = x[0];
     double rmax = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      // Checked per point: min/max skip a NaN, whose cell index would then be undefined.
+      if (!x[i].allFinite())
+        throw instability_error("contact detection: the position of particle " +
+                                std::to_string(i) + " is not finite");
       lo = lo.cwiseMin(x[i]);
       hi = hi.cwiseMax(x[i]);
       rmax = std::max(rmax, r[i]);
     }
-    if (!lo.allFinite() || !hi.allFinite())
-      throw instability_error("contact detection: a particle position is not finite");
     double h = 2.0 * rmax + skin;
     const vec2 ext = hi - lo;
     const double max_cells = 2.0 * static_cast<double>(n) + 16.0;
