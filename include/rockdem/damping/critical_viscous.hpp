@@ -35,8 +35,13 @@ struct critical_viscous {
   static double local_factor() { return 0.0; }
 };
 
-/// @brief Eq 8: the pair mass of the dashpot, kg/m.
-constexpr double pair_mass(double mi, double mj) { return 2.0 * mi * mj / (mi + mj); }
+/// @brief Eq 8: the pair mass of the dashpot, kg/m. A particle driven rigidly (infinite mass,
+/// as a grip or a platen) leaves 2 m of the other, the limit of eq 8.
+constexpr double pair_mass(double mi, double mj) {
+  if (!(mi < INFINITY)) return 2.0 * mj;
+  if (!(mj < INFINITY)) return 2.0 * mi;
+  return 2.0 * mi * mj / (mi + mj);
+}
 
 static_assert(Damper<critical_viscous<>>);
 static_assert(Damper<critical_viscous<explicit_forward>>);

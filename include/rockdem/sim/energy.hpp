@@ -13,9 +13,11 @@ double kinetic_energy(const simulation<M>& sim) {
   const auto& p = sim.st.particles;
   double e = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.inv_mass[i] == 0) continue;  // rigidly driven (grips): their motion is prescribed
     e += 0.5 * p.mass(i) * p.v[i].squaredNorm();
     if constexpr (M::rotational)
-      e += 0.5 * p.rot.omega[i] * p.rot.omega[i] / p.rot.inv_inertia[i];
+      if (p.rot.inv_inertia[i] > 0)
+        e += 0.5 * p.rot.omega[i] * p.rot.omega[i] / p.rot.inv_inertia[i];
   }
   return e;
 }
