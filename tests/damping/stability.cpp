@@ -82,12 +82,15 @@ TEST_CASE("undamped lattice: the computed bound is tight") {
   CHECK(below.bound_over_ref < 0.65);
 }
 
-TEST_CASE("critical damping, semi-implicit: the step stays at the undamped bound") {
+TEST_CASE("critical damping, semi-implicit: stable at and well above the undamped bound") {
+  // The doubled own block keeps every damping mode decaying monotonically; with springs the
+  // scheme stays stable far beyond 2 / omega_max (rockdem still caps the step there, where the
+  // springs' own dynamics stop being resolved).
   const outcome at = shake<semi_implicit>(1.0, 20000);
-  const outcome above = shake<semi_implicit>(1.6, 20000);
+  const outcome twice = shake<semi_implicit>(2.0, 20000);
   MESSAGE("semi-implicit bound = " << at.bound_over_ref << " sqrt(m/k)");
   CHECK(at.stable);
-  CHECK_FALSE(above.stable);
+  CHECK(twice.stable);
   CHECK(at.bound_over_ref >= 0.4);  // the target
 }
 

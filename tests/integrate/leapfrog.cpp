@@ -95,7 +95,7 @@ TEST_CASE("leapfrog: exact for a constant force, in translation and rotation") {
   CHECK((p.v[0] - (v0 + (t - dt / 2) * F / 3.0)).norm() < 1e-13);
 }
 
-TEST_CASE("leapfrog: semi-implicit damping solves (M + dt B) u' = M u + dt F per particle") {
+TEST_CASE("leapfrog: semi-implicit damping solves (M + 2 dt B) u' = (M + dt B) u + dt F") {
   const double m = 2.5, I = 0.3, dt = 0.01;
   SUBCASE("with rotation: a full 3x3 block") {
     auto p = one_particle(m, I, 1.0);
@@ -113,9 +113,10 @@ TEST_CASE("leapfrog: semi-implicit damping solves (M + dt B) u' = M u + dt F per
     const Eigen::Vector3d u0(0.7, -0.2, 1.3);
     Eigen::Matrix3d Mb;
     Mb << b.xx, b.xy, b.xw, b.xy, b.yy, b.yw, b.xw, b.yw, b.ww;
-    const Eigen::Matrix3d A = Eigen::Vector3d(m, m, I).asDiagonal().toDenseMatrix() + dt * Mb;
+    const Eigen::Matrix3d Md = Eigen::Vector3d(m, m, I).asDiagonal().toDenseMatrix();
+    const Eigen::Matrix3d A = Md + 2 * dt * Mb;
     const Eigen::Vector3d rhs =
-        Eigen::Vector3d(m * 0.7 + dt * 0.4, m * -0.2 + dt * 1.1, I * 1.3 + dt * -0.25);
+        (Md + dt * Mb) * u0 + dt * Eigen::Vector3d(0.4, 1.1, -0.25);
     leapfrog::advance(p, l, dt, 0.0);
     const Eigen::Vector3d u1(p.v[0].x(), p.v[0].y(), p.rot.omega[0]);
     CHECK((A * u1 - rhs).norm() < 1e-13 * rhs.norm());
@@ -136,8 +137,11 @@ TEST_CASE("leapfrog: semi-implicit damping solves (M + dt B) u' = M u + dt F per
     l.add_block(0, 60.0, vec2(0.6, 0.8), 0.0);
     const damping_block b = l.block[0];
     Eigen::Matrix2d A;
-    A << m + dt * b.xx, dt * b.xy, dt * b.xy, m + dt * b.yy;
-    const Eigen::Vector2d rhs(m * -0.5 + dt * 2.0, m * 0.9 + dt * -1.0);
+    A << m + 2 * dt * b.xx, 2 * dt * b.xy, 2 * dt * b.xy, m + 2 * dt * b.yy;
+    Eigen::Matrix2d B;
+    B << b.xx, b.xy, b.xy, b.yy;
+    const Eigen::Vector2d rhs = (m * Eigen::Matrix2d::Identity() + dt * B) *
+                                    Eigen::Vector2d(-0.5, 0.9) + dt * Eigen::Vector2d(2.0, -1.0);
     leapfrog::advance(p, l, dt, 0.0);
     CHECK((A * Eigen::Vector2d(p.v[0].x(), p.v[0].y()) - rhs).norm() < 1e-13 * rhs.norm());
   }

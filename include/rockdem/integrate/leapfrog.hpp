@@ -22,11 +22,13 @@ struct update_report {
 
 /// @brief Leapfrog: v(n+1/2) = v(n-1/2) + dt F(n) / m, x(n+1) = x(n) + dt v(n+1/2).
 ///
-/// With implicit dashpots, each particle solves (M + dt B) u' = M u + dt F, where B is its own
-/// damping block and F already holds the neighbours' dashpot terms at the old velocities
-/// (block-Jacobi). For one oscillator with critical damping this is stable up to
-/// omega dt = 2 + 2 sqrt(2), against 2 undamped and about 0.83 explicit; on a lattice the
-/// block-Jacobi split is unconditionally stable as a damping operator (docs/laws.md).
+/// With implicit dashpots, each particle solves (M + 2 dt B) u' = (M + dt B) u + dt F, where B
+/// is its own damping block and F already holds the springs and the neighbours' dashpot terms
+/// at the old velocities. Writing the damping matrix C = D + O (D its diagonal blocks), the
+/// damping operator alone is u' = (M + 2 dt D)^-1 (M + dt D - dt O) u; since D - O is positive
+/// semi-definite (each dashpot couples two blocks), its eigenvalues lie in [0, 1] for any dt:
+/// unconditionally stable and never oscillating. At steady state C u = F, as it must
+/// (docs/laws.md).
 struct leapfrog {
   static constexpr int order = 2;
   static constexpr const char* name = "leapfrog";
@@ -47,30 +49,40 @@ struct leapfrog {
       }
       const double im = p.inv_mass[i];
       if constexpr (Implicit) {
-        // (M + dt B) u' = M u + dt F, divided through by M: (1 + dt M^-1 B) u' = u + dt M^-1 F.
+        // (M + 2 dt B) u' = (M + dt B) u + dt F (F holds the neighbours' dashpot terms at the
+        // old velocities), divided through by M. The doubled own block makes every mode of the
+        // damping operator decay monotonically (eigenvalues in [0, 1]: no sign flip, so a
+        // critically damped pair does not overshoot) and an isolated dashpot exactly implicit.
         const damping_block& b = l.block[i];
         const double ci = dt * im;
         if constexpr (Rot) {
           const double cj = dt * p.rot.inv_inertia[i];
-          const double r0 = p.v[i].x() + ci * f.x();
-          const double r1 = p.v[i].y() + ci * f.y();
-          const double r2 = p.rot.omega[i] + cj * tq;
-          const double a00 = 1.0 + ci * b.xx, a01 = ci * b.xy, a02 = ci * b.xw;
-          const double a10 = a01, a11 = 1.0 + ci * b.yy, a12 = ci * b.yw;
-          const double a20 = cj * b.xw, a21 = cj * b.yw, a22 = 1.0 + cj * b.ww;
+          const double vx = p.v[i].x(), vy = p.v[i].y(), w = p.rot.omega[i];
+          const double r0 = vx + ci * (f.x() + b.xx * vx + b.xy * vy + b.xw * w);
+          const double r1 = vy + ci * (f.y() + b.xy * vx + b.yy * vy + b.yw * w);
+          const double r2 = w + cj * (tq + b.xw * vx + b.yw * vy + b.ww * w);
+          const double c2 = 2.0 * ci, d2 = 2.0 * cj;
+          const double a00 = 1.0 + c2 * b.xx, a01 = c2 * b.xy, a02 = c2 * b.xw;
+          const double a10 = a01, a11 = 1.0 + c2 * b.yy, a12 = c2 * b.yw;
+          const double a20 = d2 * b.xw, a21 = d2 * b.yw, a22 = 1.0 + d2 * b.ww;
           // Cramer's rule; the matrix is similar to a positive definite one.
           const double c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22,
                        c02 = a10 * a21 - a11 * a20;
           const double inv_det = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
-          const double u0 = (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) * inv_det;
-          const double u1 = (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
-          const double u2 = (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
+          const double u0 =
+              (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) * inv_det;
+          const double u1 =
+              (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
+          const double u2 =
+              (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
           p.v[i] = vec2(u0, u1);
           p.rot.omega[i] = u2;
         } else {
-          const double r0 = p.v[i].x() + ci * f.x();
-          const double r1 = p.v[i].y() + ci * f.y();
-          const double a00 = 1.0 + ci * b.xx, a01 = ci * b.xy, a11 = 1.0 + ci * b.yy;
+          const double vx = p.v[i].x(), vy = p.v[i].y();
+          const double r0 = vx + ci * (f.x() + b.xx * vx + b.xy * vy);
+          const double r1 = vy + ci * (f.y() + b.xy * vx + b.yy * vy);
+          const double c2 = 2.0 * ci;
+          const double a00 = 1.0 + c2 * b.xx, a01 = c2 * b.xy, a11 = 1.0 + c2 * b.yy;
           const double inv_det = 1.0 / (a00 * a11 - a01 * a01);
           p.v[i] = vec2(a11 * r0 - a01 * r1, a00 * r1 - a01 * r0) * inv_det;
         }

@@ -1,0 +1,176 @@
+// What is read off a stress-strain curve (section 3.1, Fig 1), on synthetic curves whose answers
+// are known in closed form:
+//  - secant E and nu between the stress at radial strain -0.01% and at 50% of the peak, on a
+//    curve that is linear elastic (E = 67.4 GPa, nu = 0.27, Table 1) up to 60% of the peak and
+//    nonlinear beyond, with a softening branch after the peak that falls back through 50%;
+//  - the refusal when the radial strain reaches -0.01% only after 50% of the peak;
+//  - Class I (axial strain keeps growing after the peak) against Class II (it falls back while
+//    the stress falls, path OABDE of Fig 1), and the borderline cases of the tolerance;
+//  - the index of the peak.
+#include <doctest/doctest.h>
+#include <rockdem/measure/curve.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+using rockdem::measure::behaviour;
+using rockdem::measure::curve_point;
+
+constexpr double E = 67.4e9;     // Pa (Table 1, Aspo diorite)
+constexpr double nu = 0.27;      // (Table 1)
+constexpr double peak = 200e6;   // Pa
+constexpr double knee = 0.6 * peak;
+
+curve_point pt(double eps1, double eps2, double sigma) {
+  curve_point p;
+  p.axial_strain = eps1;
+  p.radial_strain = eps2;
+  p.axial_stress = sigma;
+  return p;
+}
+
+// Linear elastic to 60% of the peak, then softer axially and dilatant radially (crack growth):
+// eps1 = s/E + a (s - knee)^2, eps2 = -nu s/E - b (s - knee)^2 for s > knee. `nu_elastic` is the
+// elastic ratio; `b` the radial nonlinearity. Loading in `n` equal stress steps to the peak, then
+// a softening branch: stress falls to 20% of the peak while the axial strain keeps growing
+// (Class I) or while it falls back (Class II) by `retreat` of the peak strain.
+std::vector<curve_point> synthetic(bool class_II, double nu_elastic = nu, double b = 5e-20,
+                                   int n = 200, double retreat = 0.3) {
+  const double a = 5e-20;  // 1/Pa^2: at the peak a (0.4 peak)^2 = 3.2e-4, 11% of s/E there
+  std::vector<curve_point> c;
+  const auto loading = [&](double s) {
+    const double d = s > knee ? s - knee : 0.0;
+    return pt(s / E + a * d * d, -nu_elastic * s / E - b * d * d, s);
+  };
+  for (int i = 0; i <= n; ++i) c.push_back(loading(peak * i / n));
+  const curve_point top = c.back();
+  for (int i = 1; i <= n; ++i) {
+    const double f = static_cast<double>(i) / n;  // 0 -> 1 along the softening branch
+    const double s = peak * (1.0 - 0.8 * f);
+    const double eps1 =
+        class_II ? top.axial_strain * (1.0 - retreat * f) : top.axial_strain * (1.0 + 0.5 * f);
+    c.push_back(pt(eps1, top.radial_strain * (1.0 + 2.0 * f), s));
+  }
+  return c;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+}  // namespace
+
+TEST_CASE("secant moduli of a synthetic curve: E and nu of its linear part, to 1e-9") {
+  for (bool class_II : {false, true}) {
+    CAPTURE(class_II);
+    const auto c = synthetic(class_II);
+    const auto e = rockdem::measure::secant_moduli(c);
+    CHECK(rel(e.youngs_modulus, E) < 1e-9);
+    CHECK(rel(e.poissons_ratio, nu) < 1e-9);
+    // The two ends of the secant: radial strain -1e-4 at s = 1e-4 E / nu, and 50% of the peak.
+    CHECK(rel(e.stress_low, 1e-4 * E / nu) < 1e-9);
+    CHECK(rel(e.stress_high, 0.5 * peak) < 1e-9);
+  }
+  // The fraction and threshold are arguments: at 80% of the peak the secant takes in the
+  // nonlinear part and must differ (softer, larger ratio), so the 50% really is used above.
+  const auto c = synthetic(false);
+  const auto e80 = rockdem::measure::secant_moduli(c, -1e-4, 0.8);
+  CHECK(e80.youngs_modulus < 0.99 * E);
+  CHECK(e80.poissons_ratio > 1.01 * nu);
+  // Coarse sampling: 7 points to the peak (stress steps of 33 MPa) still gives the exact answer
+  // because both ends are interpolated on the straight part.
+  const auto coarse = synthetic(false, nu, 5e-20, 6);
+  const auto ec = rockdem::measure::secant_moduli(coarse);
+  CHECK(rel(ec.youngs_modulus, E) < 1e-9);
+  CHECK(rel(ec.poissons_ratio, nu) < 1e-9);
+}
+
+TEST_CASE("secant moduli: radial strain reaching -0.01% only after 50% of the peak is refused") {
+  // nu = 0.05 in the linear part: at 50% of the peak eps2 = -0.05 * 100 MPa / E = -7.4e-5, not
+  // yet -1e-4; the dilatant term b (s - knee)^2 takes it past -1e-4 before the peak
+  // (at the peak: -1.48e-4 - 6.4e-4).
+  const auto c = synthetic(false, 0.05, 1e-19);
+  REQUIRE(c[200].radial_strain < -1e-4);  // reached before the peak, but only after 50% of it
+  REQUIRE(c[100].radial_strain > -1e-4);
+  try {
+    (void)rockdem::measure::secant_moduli(c);
+    FAIL("no error");
+  } catch (const rockdem::parameter_error& e) {
+    MESSAGE(std::string(e.what()));
+    CHECK(std::string(e.what()).find("after 50%") != std::string::npos);
+  }
+  // Never reached before the peak at all: also refused.
+  std::vector<curve_point> stiff;
+  for (int i = 0; i <= 10; ++i) stiff.push_back(pt(1e-4 * i, -1e-6 * i, 1e7 * i));
+  CHECK_THROWS_AS((void)rockdem::measure::secant_moduli(stiff), rockdem::parameter_error);
+  CHECK_THROWS_AS((void)rockdem::measure::secant_moduli({}), rockdem::parameter_error);
+}
+
+TEST_CASE("classify: Class I when the axial strain keeps growing, Class II when it falls back") {
+  using rockdem::measure::classify;
+  CHECK(classify(synthetic(false)) == behaviour::class_I);
+  CHECK(classify(synthetic(true)) == behaviour::class_II);
+  CHECK(std::string(rockdem::measure::to_string(behaviour::class_II)) == "class_II");
+  // A specimen that bends back by 10% of the peak strain is Class II (tolerance 2%).
+  CHECK(classify(synthetic(true, nu, 5e-20, 200, 0.10)) == behaviour::class_II);
+}
+
+TEST_CASE("classify: borderline curves") {
+  using rockdem::measure::classify;
+  const auto base = synthetic(false);
+  const std::size_t ip = 200;  // the peak of synthetic()
+  const double eps_peak = base[ip].axial_strain;
+
+  SUBCASE("post-peak noise smaller than the tolerance stays Class I") {
+    // A steep Class I softening (stress -0.8% of the peak a point, strain +0.05% of the peak
+    // strain a point) with an axial-strain jitter of -1% of the peak strain on every other point:
+    // the first point below 95% of the peak (i = 7) lies 1% - 0.35% = 0.65% below the peak
+    // strain, under the 2% tolerance.
+    auto c = std::vector<curve_point>(base.begin(), base.begin() + ip + 1);
+    for (int i = 1; i <= 100; ++i)
+      c.push_back(pt(eps_peak * (1.0 + 0.0005 * i - (i % 2 ? 0.01 : 0.0)), base[ip].radial_strain,
+                     peak * (1.0 - 0.008 * i)));
+    REQUIRE(c[ip + 7].axial_strain < eps_peak);  // the noise does bring the strain back
+    REQUIRE(c[ip + 7].axial_stress < 0.95 * peak);
+    CHECK(classify(c) == behaviour::class_I);
+    // The same curve with a 0.5% tolerance is Class II (0.65% > 0.5%): the tolerance decides.
+    CHECK(classify(c, 0.005) == behaviour::class_II);
+    CHECK(classify(c, 0.007) == behaviour::class_I);
+  }
+  SUBCASE("a retreat of 1.5% of the peak strain is below the 2% tolerance, 2.5% above it") {
+    CHECK(classify(synthetic(true, nu, 5e-20, 200, 0.015)) == behaviour::class_I);
+    CHECK(classify(synthetic(true, nu, 5e-20, 200, 0.025)) == behaviour::class_II);
+  }
+  SUBCASE("a retreat while the stress is still above 95% of the peak does not count") {
+    // Just after the peak the strain falls back 10% while the stress stays at 97% of the peak,
+    // then the specimen softens with growing strain: Class I (the drop rule of Fig 1: the
+    // strain must fall while the stress falls).
+    auto c = std::vector<curve_point>(base.begin(), base.begin() + ip + 1);
+    c.push_back(pt(0.95 * eps_peak, base[ip].radial_strain, 0.98 * peak));
+    c.push_back(pt(0.90 * eps_peak, base[ip].radial_strain, 0.97 * peak));
+    for (int i = 1; i <= 50; ++i)
+      c.push_back(pt(eps_peak * (1.0 + 0.01 * i), base[ip].radial_strain, peak * (0.97 - 0.01 * i)));
+    CHECK(classify(c) == behaviour::class_I);
+    // With the drop threshold at 99% of the peak the retreat counts.
+    CHECK(classify(c, 0.02, 0.99) == behaviour::class_II);
+  }
+  SUBCASE("a curve that ends at its peak is Class I") {
+    auto c = std::vector<curve_point>(base.begin(), base.begin() + ip + 1);
+    CHECK(classify(c) == behaviour::class_I);
+  }
+}
+
+TEST_CASE("peak_index") {
+  using rockdem::measure::peak_index;
+  const auto c = synthetic(true);
+  CHECK(peak_index(c) == 200);
+  std::vector<curve_point> v{pt(0, 0, 1), pt(0, 0, 5), pt(0, 0, 3), pt(0, 0, 7), pt(0, 0, 2)};
+  CHECK(peak_index(v) == 3);
+  v[0].axial_stress = 9;
+  CHECK(peak_index(v) == 0);
+  v.back().axial_stress = 10;
+  CHECK(peak_index(v) == 4);
+  CHECK(peak_index({pt(0, 0, -1)}) == 0);
+  CHECK_THROWS_AS((void)peak_index({}), rockdem::parameter_error);
+}
