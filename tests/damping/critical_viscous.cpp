@@ -261,12 +261,12 @@ TEST_CASE("explicit_forward's bound (2/omega)(sqrt(1 + zeta^2) - zeta) from hand
   const double cmax = Eigen::SelfAdjointEigenSolver<Mat>(S * C * S).eigenvalues().maxCoeff();
   const double zeta = cmax / (2 * omega);
   const auto rep = rockdem::stable_time_step(sim);
-  CHECK(rel(rep.damping_max, cmax) < 1e-9);
-  CHECK(rel(rep.bound, 2 / omega * (std::sqrt(1 + zeta * zeta) - zeta)) < 1e-9);
+  CHECK(rel(rep.damping_max, cmax) < 1e-7);
+  CHECK(rel(rep.bound, 2 / omega * (std::sqrt(1 + zeta * zeta) - zeta)) < 1e-7);
   CHECK(rel(sim.dt, rep.bound) < 1e-12);
   // Far below the undamped bound (DESIGN-NOTES: the price of explicit dashpots).
   CHECK(rep.bound < 0.5 * 2 / omega);
   // The semi-implicit default keeps the undamped bound 2/omega.
   auto si = pair_sim<beam_damped<critical_viscous<semi_implicit>>>(ra, rb, 1.0);
-  CHECK(rel(rockdem::stable_time_step(si).bound, 2 / omega) < 1e-9);
+  CHECK(rel(rockdem::stable_time_step(si).bound, 2 / omega) < 1e-7);
 }

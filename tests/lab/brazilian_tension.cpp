@@ -5,13 +5,13 @@
 // the same load, strengths of the order of the bond strength, tensile cracking in tension, and
 // the two tensile strengths of one material close to each other (the paper: 15.51 MPa
 // Brazilian, 16.05 MPa uniaxial).
-#include <doctest/doctest.h>
-
 #include <rockdem/control/axial_strain.hpp>
 #include <rockdem/damping/critical_viscous.hpp>
 #include <rockdem/lab/brazilian.hpp>
 #include <rockdem/lab/tension.hpp>
 #include <rockdem/sim/model.hpp>
+
+#include <doctest/doctest.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,10 +26,10 @@ namespace {
 using namespace rockdem;
 using M = paper_model;
 
-constexpr double sigma_c = 60.0e6;        // bond tensile strength, Pa (Table 2, Case 1)
+constexpr double sigma_c = 60.0e6;                 // bond tensile strength, Pa (Table 2, Case 1)
 constexpr double r_min = 0.35e-3, r_max = 0.7e-3;  // m: r_max / r_min = 2 as the paper's
-constexpr double diameter = 0.02;         // m: about 300 particles
-constexpr double width = 0.012, height = 0.024;  // m: about 280 particles
+constexpr double diameter = 0.02;                  // m: about 300 particles
+constexpr double width = 0.012, height = 0.024;    // m: about 280 particles
 
 laws<M> table2() {
   laws<M> l;  // the defaults are Table 2, Case 1; spelled out for the reader
@@ -81,9 +81,9 @@ struct tension_result {
   lab::tension_test<M> test;
   lab::stop_reason why{};
   double strength = 0, seconds = 0, velocity = 0.02;
-  std::vector<vec2> x0;  // positions at the start
-  bool grips_exact = true;  // every recorded step: grip velocities as prescribed, no rotation
-  double worst_top_error = 0;  // largest |y - y0 - v t| of a top-grip particle, m
+  std::vector<vec2> x0;          // positions at the start
+  bool grips_exact = true;       // every recorded step: grip velocities as prescribed, no rotation
+  double worst_top_error = 0;    // largest |y - y0 - v t| of a top-grip particle, m
   double worst_bottom_move = 0;  // largest |x - x0| of a bottom-grip particle, m
 };
 
@@ -106,10 +106,9 @@ const tension_result& tension() {
       const auto& p = s.st.particles;
       const double moved = t.velocity * s.st.time;
       for (const index_t i : rig.top_grip) {
-        t.grips_exact &= p.v[i] == vec2(0.0, t.velocity) && p.rot.omega[i] == 0.0 &&
-                         p.x[i].x() == t.x0[i].x();
-        t.worst_top_error =
-            std::max(t.worst_top_error, std::abs(p.x[i].y() - t.x0[i].y() - moved));
+        t.grips_exact &=
+            p.v[i] == vec2(0.0, t.velocity) && p.rot.omega[i] == 0.0 && p.x[i].x() == t.x0[i].x();
+        t.worst_top_error = std::max(t.worst_top_error, std::abs(p.x[i].y() - t.x0[i].y() - moved));
       }
       for (const index_t i : rig.bottom_grip) {
         t.grips_exact &= p.v[i] == vec2::Zero() && p.rot.omega[i] == 0.0;
@@ -128,7 +127,8 @@ const tension_result& tension() {
 
 TEST_CASE("brazilian_strength is 2 F / (pi D)") {
   // F = 1 MN/m on D = 50 mm: 2e6 / (0.05 pi) = 12.732395447351628 MPa.
-  CHECK(lab::brazilian_strength(1.0e6, 0.05) == doctest::Approx(12.732395447351628e6).epsilon(1e-15));
+  CHECK(lab::brazilian_strength(1.0e6, 0.05) ==
+        doctest::Approx(12.732395447351628e6).epsilon(1e-15));
   // The paper's 96 mm disk at 15.51 MPa carries F = 15.51e6 pi 0.096 / 2 = 2.3388 MN/m.
   CHECK(lab::brazilian_strength(2.33883e6, 0.096) == doctest::Approx(15.51e6).epsilon(1e-5));
   CHECK(lab::brazilian_strength(0.0, 0.1) == 0.0);
@@ -174,10 +174,11 @@ TEST_CASE("Brazilian test: set-up, failure by splitting, strength of the order o
   const auto& pk = b.pk.packing;
   const auto& sim = b.test.sim;
   MESSAGE("Brazilian disk D = " << diameter * 1e3 << " mm: " << pk.r.size() << " particles, "
-          << pk.bonds.size() << " bonds; sigma_t = " << b.strength / 1e6 << " MPa ("
-          << b.strength / sigma_c << " sigma_c); " << sim.st.step << " steps, "
-          << b.seconds << " s; cracks " << sim.st.log.tensile << " tensile, "
-          << sim.st.log.shear << " shear; stop " << std::string(lab::to_string(b.why)));
+                                << pk.bonds.size() << " bonds; sigma_t = " << b.strength / 1e6
+                                << " MPa (" << b.strength / sigma_c << " sigma_c); " << sim.st.step
+                                << " steps, " << b.seconds << " s; cracks " << sim.st.log.tensile
+                                << " tensile, " << sim.st.log.shear << " shear; stop "
+                                << std::string(lab::to_string(b.why)));
   REQUIRE(pk.r.size() > 200);
   REQUIRE(pk.r.size() < 500);
   CHECK(sim.st.bonds.size() + sim.st.broken == pk.bonds.size());  // every touching pair bonded
@@ -225,11 +226,13 @@ TEST_CASE("tension test: grips, equilibrium, tensile failure, strength of the or
   const auto& sim = t.test.sim;
   const auto& rig = t.test.rig;
   MESSAGE("tension specimen " << width * 1e3 << " x " << height * 1e3 << " mm: " << pk.r.size()
-          << " particles, " << pk.bonds.size() << " bonds, grips " << rig.top_grip.size()
-          << " + " << rig.bottom_grip.size() << "; strength " << t.strength / 1e6 << " MPa ("
-          << t.strength / sigma_c << " sigma_c); " << sim.st.step << " steps, " << t.seconds
-          << " s; cracks " << sim.st.log.tensile << " tensile, " << sim.st.log.shear
-          << " shear; stop " << std::string(lab::to_string(t.why)));
+                              << " particles, " << pk.bonds.size() << " bonds, grips "
+                              << rig.top_grip.size() << " + " << rig.bottom_grip.size()
+                              << "; strength " << t.strength / 1e6 << " MPa ("
+                              << t.strength / sigma_c << " sigma_c); " << sim.st.step << " steps, "
+                              << t.seconds << " s; cracks " << sim.st.log.tensile << " tensile, "
+                              << sim.st.log.shear << " shear; stop "
+                              << std::string(lab::to_string(t.why)));
   REQUIRE(pk.r.size() > 200);
   REQUIRE(pk.r.size() < 500);
 
@@ -297,10 +300,9 @@ TEST_CASE("make_tension_test refuses grips that leave no free length or hold no 
   o.r_min = r_min;
   o.r_max = r_max;
   const auto pk = lab::pack_rectangle(o);
-  CHECK_THROWS_AS(lab::make_tension_test<M>(pk.packing, width, height, table2(), settings{},
-                                            0.5 * height),
-                  parameter_error);
   CHECK_THROWS_AS(
-      lab::make_tension_test<M>(pk.packing, width, height, table2(), settings{}, 1e-6),
+      lab::make_tension_test<M>(pk.packing, width, height, table2(), settings{}, 0.5 * height),
       parameter_error);
+  CHECK_THROWS_AS(lab::make_tension_test<M>(pk.packing, width, height, table2(), settings{}, 1e-6),
+                  parameter_error);
 }

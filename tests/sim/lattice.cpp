@@ -154,8 +154,9 @@ TEST_CASE("lattice stable_time_step: 2/omega_max of the stiffness assembled by h
           << omega << " rad/s, power iteration " << rep.omega_max << " (relative "
           << (rep.omega_max - omega) / omega << "), Gershgorin " << rep.omega_gershgorin
           << "; bound = " << rep.bound << " s = " << rep.bound * omega / 2 << " x 2/omega_max");
-  // Power iteration converges from below; the reported bound may exceed the true one by as much.
-  CHECK(rep.omega_max <= omega * (1 + 1e-12));
+  // Power iteration converges from below; with its residual added the estimate is on the safe
+  // side (omega_max not below the true one), and still close.
+  CHECK(rep.omega_max >= omega * (1 - 1e-12));
   CHECK(rel(rep.omega_max, omega) < 1e-3);
   CHECK(rep.omega_gershgorin >= omega * (1 - 1e-12));
   CHECK(rel(rep.bound, 2 / omega) < 1e-3);
@@ -284,11 +285,10 @@ TEST_CASE(
 
 // --- known defects, recorded as may_fail cases (they pass once the engine is fixed) ----------
 
-TEST_CASE("at exactly the reported bound (time_step_fraction = 1) the lattice is stable" *
-          doctest::may_fail()) {
-  // Expected to fail: power iteration converges to omega_max from below (300 iterations leave it
-  // 1.7e-4 low on this lattice, more on larger ones), so the reported bound is above the true
-  // one and a step equal to it, which set_time_step accepts, is unstable.
+TEST_CASE("at exactly the reported bound (time_step_fraction = 1) the lattice is stable") {
+  // Regression: power iteration converges to omega_max from below (300 iterations leave it
+  // 1.7e-4 low on this lattice), so the bound was above the true one and a step equal to it,
+  // which set_time_step accepts, was unstable. The residual is now added to the estimate.
   rockdem::settings cfg;
   cfg.time_step_fraction = 1.0;
   auto sim = rockdem::make_simulation<beam_only>(lattice_input(), {}, elastic_laws(), cfg);

@@ -361,10 +361,10 @@ TEST_CASE("stable_time_step of a bonded pair: 2/omega_max of the hand-assembled 
   const double omega_max =
       std::sqrt(Eigen::SelfAdjointEigenSolver<Mat>(A).eigenvalues().maxCoeff());
   const auto rep = rockdem::stable_time_step(sim);
-  CHECK(rel(rep.omega_max, omega_max) < 1e-9);
-  CHECK(rel(rep.bound, 2.0 / omega_max) < 1e-9);
+  CHECK(rel(rep.omega_max, omega_max) < 1e-7);  // the power iteration's residual is added
+  CHECK(rel(rep.bound, 2.0 / omega_max) < 1e-7);
   CHECK(rep.omega_gershgorin >= omega_max * (1 - 1e-12));
   // The default step is 0.8 of it.
   const auto dflt = rockdem::make_simulation<beam_only>(tilted_pair(ra, rb, ra + rb, 0.0), {});
-  CHECK(rel(dflt.dt, 0.8 * 2.0 / omega_max) < 1e-9);
+  CHECK(rel(dflt.dt, 0.8 * 2.0 / omega_max) < 1e-7);
 }

@@ -36,8 +36,10 @@ struct critical_viscous {
 };
 
 /// @brief Eq 8: the pair mass of the dashpot, kg/m. A particle driven rigidly (infinite mass,
-/// as a grip or a platen) leaves 2 m of the other, the limit of eq 8.
+/// as a grip or a platen) leaves 2 m of the other, the limit of eq 8; between two rigidly driven
+/// bodies a dashpot can do nothing and gets no mass (0, not inf * 0 = NaN).
 constexpr double pair_mass(double mi, double mj) {
+  if (!(mi < INFINITY) && !(mj < INFINITY)) return 0.0;
   if (!(mi < INFINITY)) return 2.0 * mj;
   if (!(mj < INFINITY)) return 2.0 * mi;
   return 2.0 * mi * mj / (mi + mj);

@@ -16,16 +16,16 @@
 /// bounding square: the axial pair near the ends of the vertical (loaded) diameter, the radial
 /// pair near the ends of the horizontal one, 90% of D apart.
 
+#include "rockdem/core/error.hpp"
+#include "rockdem/lab/ucs.hpp"
+#include "rockdem/measure/curve.hpp"
+#include "rockdem/specimen/constructive_packing.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <utility>
-
-#include "rockdem/core/error.hpp"
-#include "rockdem/lab/ucs.hpp"
-#include "rockdem/measure/curve.hpp"
-#include "rockdem/specimen/constructive_packing.hpp"
 
 namespace rockdem::lab {
 
@@ -108,9 +108,9 @@ double brazilian_strength(const rig<M>& r) {
 }
 
 /// @brief When to stop a Brazilian test: once F / D has fallen below half its peak with 0.5% of
-/// the bonds broken (a splitting crack across a disk of n particles breaks about sqrt(n) bonds,
-/// fewer than the 2% of a UCS failure), or at 1% diametral strain (about 30 times the strain at
-/// the peak) whatever happens.
+/// the bonds broken (so that a dip in a transient does not count; when the force gets there
+/// 5-10% have broken), or at 1% diametral strain (3 to 7 times the strain at the peak)
+/// whatever happens.
 inline stop_options brazilian_stop() {
   stop_options s;
   s.post_peak_fraction = 0.5;

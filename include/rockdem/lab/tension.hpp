@@ -31,7 +31,8 @@
 /// unit width, positive in tension: minus the sum over the top-grip particles of the y-loads of
 /// the last step (compute_loads: bond, contact and wall springs, and the dashpots). With
 /// semi-implicit dashpots each particle's own dashpot terms are in its damping block B rather
-/// than in the force, so the load of a grip particle is F - B u with u its prescribed velocity.
+/// than in the force F: the leapfrog update is M (u' - u) / dt = F - B (2 u' - u), and with
+/// u' = u the load of a grip particle is F - B u, u its prescribed velocity.
 /// Forces between two grip particles cancel in the sum, so what remains is the pull of the free
 /// particles. The same sum over the bottom grip gives the reaction there (equal in a quasi-static
 /// test).
@@ -41,19 +42,19 @@
 /// both positive in extension; `radial_strain` the radial gauge pair, eq 26 (positive when the
 /// specimen narrows).
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdint>
-#include <string>
-#include <vector>
-
 #include "rockdem/core/error.hpp"
 #include "rockdem/damping/critical_viscous.hpp"
 #include "rockdem/lab/ucs.hpp"
 #include "rockdem/measure/gauges.hpp"
 #include "rockdem/sim/build.hpp"
 #include "rockdem/specimen/constructive_packing.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 namespace rockdem::lab {
 
@@ -71,7 +72,7 @@ struct tension_point {
   double grip_displacement = 0;  ///< m, top grip, positive upwards
   std::uint64_t tensile_cracks = 0;
   std::uint64_t shear_cracks = 0;
-  double ae_energy = 0;          ///< cumulative eq 15 energy, J/m
+  double ae_energy = 0;  ///< cumulative eq 15 energy, J/m
 };
 
 /// @brief Index of the peak tensile stress.
@@ -98,7 +99,7 @@ struct tension_rig {
   measure::region_gauges gauges;
   std::uint64_t record_every = 100;
   std::vector<tension_point> curve;
-  std::uint64_t intervals = 0, reruns = 0, rerun_steps = 0;
+  std::uint64_t intervals = 0;  ///< control intervals run (the controller counts them)
 
   /// @brief Speed of the top grip, m/s, positive upwards.
   double platen_velocity(const simulation<M>& s) const { return s.st.particles.v[reference].y(); }
@@ -133,9 +134,7 @@ struct tension_rig {
     return 0.0 - grip_force(s, top_grip) / width;  // 0 - x: +0 rather than -0 before any load
   }
   /// @brief The same at the bottom grip, which the specimen pulls up.
-  double bottom_stress(const simulation<M>& s) const {
-    return grip_force(s, bottom_grip) / width;
-  }
+  double bottom_stress(const simulation<M>& s) const { return grip_force(s, bottom_grip) / width; }
 
   tension_point point(const simulation<M>& s) const {
     tension_point q;
@@ -156,7 +155,6 @@ struct tension_rig {
     return q;
   }
   void record(const simulation<M>& s) { curve.push_back(point(s)); }
-  void truncate(std::size_t n) { curve.resize(n); }
 
   /// @brief Run `n` steps, recording every `record_every`-th.
   void advance(simulation<M>& s, std::uint64_t n) {
@@ -193,8 +191,8 @@ void make_rigid(simulation<M>& sim, index_t i) {
 /// @throws parameter_error if a grip is empty or the grips leave no free length.
 template <class M>
 tension_test<M> make_tension_test(const specimen::packing& pk, double width, double height,
-                                  const laws<M>& law, const settings& cfg,
-                                  double grip_depth = 0, std::uint64_t record_every = 100) {
+                                  const laws<M>& law, const settings& cfg, double grip_depth = 0,
+                                  std::uint64_t record_every = 100) {
   static_assert(M::has_bonds, "a tension test needs a bond law to hold the specimen together");
   require_positive("width", width);
   require_positive("height", height);
@@ -251,8 +249,9 @@ tension_test<M> make_tension_test(const specimen::packing& pk, double width, dou
 }
 
 /// @brief When to stop a tension test: once the stress has fallen below a fifth of its peak
-/// with 0.5% of the bonds broken (the specimen has parted), or at 0.5% strain (about 20 times
-/// the strain at the peak) whatever happens.
+/// with 0.5% of the bonds broken (the specimen has parted: the failure is abrupt, and 1-3% of
+/// the bonds have broken when the stress gets there), or at 0.5% strain (about 15 times the
+/// strain at the peak) whatever happens.
 inline stop_options tension_stop() {
   stop_options s;
   s.post_peak_fraction = 0.2;
@@ -278,8 +277,7 @@ stop_reason run_tension(tension_test<M>& t, Controller& controller, const stop_o
     const std::size_t seen = r.curve.size();
     controller.advance(sim, r);
     progress(static_cast<const simulation<M>&>(sim), static_cast<const tension_rig<M>&>(r));
-    for (std::size_t k = std::min(seen, r.curve.size()); k < r.curve.size(); ++k)
-      peak = std::max(peak, r.curve[k].stress);
+    for (std::size_t k = seen; k < r.curve.size(); ++k) peak = std::max(peak, r.curve[k].stress);
     const auto& last = r.curve.back();
     const double broken = static_cast<double>(sim.st.broken);
     if (peak > stop.min_peak_stress && last.stress < stop.post_peak_fraction * peak &&

@@ -330,11 +330,11 @@ void wall_pass(simulation<M>& sim) {
       double cn = 0, cs = 0;
       if constexpr (M::damper::viscous) {
         const auto& dmp = sim.law.damper;
-        const double m = p.mass(i);  // eq 8 with an infinitely heavy wall: m_ij = 2 m
-        cn = dmp.coefficient(2.0 * m, f.kn);
+        const double m = damping::pair_mass(p.mass(i), INFINITY);  // eq 8, rigid wall: 2 m
+        cn = dmp.coefficient(m, f.kn);
         detail::add_wall_dashpot<M>(w, i, n, 0.0, cn, p.v[i].dot(n), -wall.velocity.dot(n));
         if constexpr (M::tangential) {
-          cs = dmp.coefficient(2.0 * m, f.ks);
+          cs = dmp.coefficient(m, f.ks);
           detail::add_wall_dashpot<M>(w, i, t, -l, cs, p.v[i].dot(t) - l * wi,
                                       -wall.velocity.dot(t));
         }

@@ -6,8 +6,8 @@
 /// The undamped leapfrog is stable for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of
 /// M^{-1/2} K M^{-1/2} over all translational and rotational degrees of freedom. It is found by
 /// power iteration on the tangent stiffness (bonds: k_n, k_s, k_theta along their Jacobians;
-/// contacts and platens: the Hertz tangent dP/d delta), which converges from below; Gershgorin's
-/// bound brackets it from above. The damper then changes the bound:
+/// contacts and platens: the Hertz tangent dP/d delta), which converges from below; the
+/// residual |K x - lambda x| is added to stay on the safe side, and Gershgorin's bound caps it. The damper then changes the bound:
 /// - semi-implicit viscous dashpots (the default): 2 / omega_max (the one-oscillator bound with
 ///   critical damping, 4.83 / omega, is higher still; the tests check the lattice at the bound);
 /// - explicit dashpots: (2 / omega)(sqrt(1 + zeta^2) - zeta) with zeta = c_max / (2 omega_max),
@@ -153,7 +153,7 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
     x.t[i] = vec2(next(), next());
     x.r[i] = M::rotational ? next() : 0.0;
   }
-  double lambda = 0;
+  double lambda = 0, residual = 0;
   for (int it = 0; it < iterations; ++it) {
     double xx = 0;
     for (std::size_t i = 0; i < n; ++i) xx += x.t[i].squaredNorm() + x.r[i] * x.r[i];
@@ -165,6 +165,8 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
       yy += y.t[i].squaredNorm() + y.r[i] * y.r[i];
     }
     lambda = xy / xx;
+    // |A x - lambda x| / |x|: an eigenvalue lies within it of lambda (Krylov-Bogoliubov).
+    residual = std::sqrt(std::max(0.0, yy / xx - lambda * lambda));
     if (yy == 0) return 0;
     const double s = 1.0 / std::sqrt(yy);
     for (std::size_t i = 0; i < n; ++i) {
@@ -172,7 +174,9 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
       x.r[i] = s * y.r[i];
     }
   }
-  return lambda;
+  // Power iteration approaches omega_max^2 from below; adding the residual covers the gap to the
+  // eigenvalue it is converging to, and Gershgorin caps it.
+  return std::min(lambda + residual, gersh);
 }
 
 }  // namespace detail

@@ -1,0 +1,275 @@
+// paper_brazilian: the Brazilian test of Shimizu et al. (2010), sections 3.3 and 4.2: a bonded
+// disk (96 mm, the same particle count and radius distribution as the UCS model) between two
+// steel platens, the top one moved down at constant speed; the Brazilian tensile strength is
+// sigma_t = 2 F_peak / (pi D), F the top platen force per unit thickness (paper, Case 1:
+// 15.51 MPa). Outputs go to --out DIR: curve.csv, cracks.csv, summary.json, crack_map.svg and
+// force_displacement.svg. Run with --help for every parameter.
+
+#include <rockdem/control/axial_strain.hpp>
+#include <rockdem/io/atomic_file.hpp>
+#include <rockdem/io/csv.hpp>
+#include <rockdem/io/json.hpp>
+#include <rockdem/io/options.hpp>
+#include <rockdem/io/svg.hpp>
+#include <rockdem/lab/brazilian.hpp>
+#include <rockdem/sim/model.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace rockdem;
+namespace fs = std::filesystem;
+
+struct parameters {
+  std::int64_t particles = 2000;  // the paper's model: 9401
+  std::int64_t seed = 1;
+  std::string out = "out/paper_brazilian";
+  double diameter_mm = 96;  // section 4.2 (the laboratory disk: 50.9 mm)
+  // Table 2 (Case 1)
+  double youngs_GPa = 146, poisson = 0.2, tensile_MPa = 60, shear_MPa = 245;
+  double density = 2742, friction = 0.5;
+  double wall_youngs_GPa = 200, wall_poisson = 0.3, wall_friction = 0.3;
+  double damping_ratio = 1.0;
+  // numerics and loading
+  double time_step_fraction = 0.8;
+  double platen_velocity = 0.05;  // m/s: sigma_t within 1% of the value at 0.02 m/s (docs)
+  std::int64_t interval = 1000;   // steps between progress reports
+  std::int64_t record_every = 20;
+  double stop_fraction = 0.5;
+  double max_axial_strain = 0.01;
+};
+
+io::options make_options(parameters& p) {
+  io::options o("paper_brazilian",
+                "Brazilian test of Shimizu et al. (2010): a bonded disk split between two flat "
+                "platens; sigma_t = 2 F_peak / (pi D).");
+  o.integer("particles", p.particles, 50, 5'000'000,
+            "particle count (radii scaled on the disk area, r_max/r_min = 2; 9401 = the paper's)")
+      .integer("seed", p.seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed")
+      .text("out", p.out, "output directory")
+      .real("diameter_mm", p.diameter_mm, 0, 1e4, "disk diameter, mm (paper's model: 96)", true)
+      .real("particle_youngs_modulus_GPa", p.youngs_GPa, 0, 1e4, "E_p (Table 2)", true)
+      .real("particle_poissons_ratio", p.poisson, -0.999, 0.499, "nu_p (Table 2)")
+      .real("bond_tensile_strength_MPa", p.tensile_MPa, 0, 1e6, "sigma_c (Table 2)", true)
+      .real("bond_shear_strength_MPa", p.shear_MPa, 0, 1e6, "tau_c (Table 2)", true)
+      .real("density", p.density, 0, 1e6, "particle density, kg/m^3", true)
+      .real("particle_friction", p.friction, 0, 10, "friction between particles")
+      .real("wall_youngs_modulus_GPa", p.wall_youngs_GPa, 0, 1e5, "platen E_w", true)
+      .real("wall_poissons_ratio", p.wall_poisson, -0.999, 0.499, "platen nu_w")
+      .real("wall_friction", p.wall_friction, 0, 10, "friction on the platens")
+      .real("damping_ratio", p.damping_ratio, 0, 10, "fraction of critical damping (eq 6, 22)")
+      .real("time_step_fraction", p.time_step_fraction, 0, 1, "time step / stable bound", true)
+      .real("platen_velocity", p.platen_velocity, 0, 100, "top platen speed, m/s", true)
+      .integer("interval", p.interval, 1, 100'000'000, "steps between progress reports")
+      .integer("record_every", p.record_every, 1, 100'000'000, "steps between curve points")
+      .real("stop_fraction", p.stop_fraction, 0, 1,
+            "stop when the force falls below this x peak (with 0.5% of the bonds broken)", true)
+      .real("max_axial_strain", p.max_axial_strain, 0, 1,
+            "stop at this diametral strain (axial gauges)", true);
+  return o;
+}
+
+using M = paper_model;
+using sim_type = simulation<M>;
+using rig_type = lab::rig<M>;
+
+// sigma_t of a point: the rig records F / D as the axial stress.
+double sigma_t(const measure::curve_point& q, double D) {
+  return lab::brazilian_strength(q.axial_stress * D, D);
+}
+
+void progress(const sim_type& s, const rig_type& r, double elapsed, bool final = false) {
+  const auto& q = r.curve.back();
+  double peak = 0;
+  for (const auto& c : r.curve) peak = std::max(peak, c.axial_stress);
+  std::fprintf(stderr,
+               "\rstep %9llu  platen %8.4f mm  sigma_t %7.2f MPa (peak %7.2f)  cracks %6llu t "
+               "%6llu s  elapsed %6.1f s   %s",
+               static_cast<unsigned long long>(s.st.step), 1e3 * q.platen_displacement,
+               sigma_t(q, r.width) / 1e6, 2.0 * peak / std::numbers::pi / 1e6,
+               static_cast<unsigned long long>(q.tensile_cracks),
+               static_cast<unsigned long long>(q.shear_cracks), elapsed, final ? "\n" : "");
+}
+
+// One row per recorded point; stresses in MPa, forces per unit thickness.
+std::string brazilian_csv(const std::vector<measure::curve_point>& curve, double D) {
+  std::string out =
+      "step,time_s,platen_displacement_m,force_N_per_m,tensile_stress_MPa,axial_strain,"
+      "radial_strain,tensile_cracks,shear_cracks,ae_energy_J,platen_velocity_m_s\n";
+  const auto field = [&](auto v, char end = ',') {
+    io::append_number(out, v);
+    out += end;
+  };
+  for (const auto& q : curve) {
+    field(q.step);
+    field(q.time);
+    field(q.platen_displacement);
+    field(q.axial_stress * D);
+    field(sigma_t(q, D) / 1e6);
+    field(q.axial_strain);
+    field(q.radial_strain);
+    field(q.tensile_cracks);
+    field(q.shear_cracks);
+    field(q.ae_energy);
+    field(q.platen_velocity, '\n');
+  }
+  return out;
+}
+
+int run(parameters& p) {
+  const fs::path out(p.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw io_error("--out " + p.out + ": cannot create the directory (" + ec.message() + ")");
+
+  lab::disk_options so;
+  so.diameter = p.diameter_mm * 1e-3;
+  so.particles = static_cast<std::size_t>(p.particles);
+  so.seed = static_cast<std::uint64_t>(p.seed);
+  const double D = so.diameter;
+  const lab::packed_specimen pk = lab::pack_disk(so);
+  std::fprintf(stderr,
+               "packed %zu particles, %zu bonds in %.2f s (r %.3f-%.3f mm, porosity %.3f, "
+               "coordination %.2f)\n",
+               pk.stats.particles, pk.stats.bonds, pk.seconds, 1e3 * pk.r_min, 1e3 * pk.r_max,
+               pk.stats.porosity, pk.stats.mean_coordination);
+
+  laws<M> law;
+  law.bond.youngs_modulus = p.youngs_GPa * 1e9;
+  law.bond.poissons_ratio = p.poisson;
+  law.bond.tensile_strength = p.tensile_MPa * 1e6;
+  law.bond.shear_strength = p.shear_MPa * 1e6;
+  law.contact.youngs_modulus = p.youngs_GPa * 1e9;
+  law.contact.poissons_ratio = p.poisson;
+  law.contact.friction = p.friction;
+  law.damper.ratio = p.damping_ratio;
+  settings cfg;
+  cfg.density = p.density;
+  cfg.time_step_fraction = p.time_step_fraction;
+  boundary::platen steel;
+  steel.youngs_modulus = p.wall_youngs_GPa * 1e9;
+  steel.poissons_ratio = p.wall_poisson;
+  steel.friction = p.wall_friction;
+
+  auto test = lab::make_brazilian_test<M>(pk.packing, D, law, cfg, steel,
+                                          static_cast<std::uint64_t>(p.record_every));
+  std::fprintf(stderr, "time step %.4g s, platen speed %g m/s\n", test.sim.dt, p.platen_velocity);
+
+  lab::stop_options stop = lab::brazilian_stop();
+  stop.post_peak_fraction = p.stop_fraction;
+  stop.max_axial_strain = p.max_axial_strain;
+  control::axial_strain c;
+  c.velocity = p.platen_velocity;
+  c.interval = static_cast<std::uint64_t>(p.interval);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const lab::stop_reason why =
+      lab::run_compression(test, c, stop, [&](const auto& s, const auto& r) {
+        if (r.intervals % 5 == 0) progress(s, r, elapsed());
+      });
+  const double wall = elapsed();
+  progress(test.sim, test.rig, wall, true);
+
+  const auto& curve = test.rig.curve;
+  const std::size_t ip = measure::peak_index(curve);
+  const double strength = lab::brazilian_strength(test.rig);
+  const auto& log = test.sim.st.log;
+  std::size_t pre_tensile = 0, pre_shear = 0;
+  for (const auto& k : log.cracks)
+    if (k.step <= curve[ip].step) ++(k.mode == bond::crack_mode::tensile ? pre_tensile : pre_shear);
+
+  io::json_writer j;
+  j.begin_object();
+  j.key("tensile_strength_MPa").value(strength / 1e6);
+  j.key("peak_force_N_per_m").value(lab::brazilian_peak_force(test.rig));
+  j.key("peak_platen_displacement_m").value(curve[ip].platen_displacement);
+  j.key("peak_axial_strain").value(curve[ip].axial_strain);
+  j.key("peak_step").value(static_cast<double>(curve[ip].step));
+  j.key("diameter_m").value(D);
+  j.key("particles").value(static_cast<double>(pk.stats.particles));
+  j.key("bonds").value(static_cast<double>(pk.stats.bonds));
+  j.key("porosity").value(pk.stats.porosity);
+  j.key("mean_coordination").value(pk.stats.mean_coordination);
+  j.key("packing_time_s").value(pk.seconds);
+  j.key("r_min_m").value(pk.r_min);
+  j.key("r_max_m").value(pk.r_max);
+  j.key("time_step_s").value(test.sim.dt);
+  j.key("steps").value(static_cast<double>(test.sim.st.step));
+  j.key("wall_time_s").value(wall);
+  j.key("ns_per_particle_step")
+      .value(wall * 1e9 / static_cast<double>(std::max<std::uint64_t>(1, test.sim.st.step)) /
+             static_cast<double>(pk.stats.particles));
+  j.key("stop_reason").value(std::string(lab::to_string(why)));
+  j.key("tensile_cracks").value(static_cast<double>(log.tensile));
+  j.key("shear_cracks").value(static_cast<double>(log.shear));
+  j.key("pre_peak_tensile_cracks").value(static_cast<double>(pre_tensile));
+  j.key("pre_peak_shear_cracks").value(static_cast<double>(pre_shear));
+  j.key("ae_energy_J").value(log.energy);
+  j.key("parameters").begin_object();
+  for (const auto& [k, v] : make_options(p).values()) j.key(k).value(v);
+  j.end_object();
+  j.end_object();
+
+  std::vector<vec2> x0(pk.packing.r.size());
+  for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = vec2(pk.packing.x[i], pk.packing.y[i]);
+  io::xy_series force{"top platen", {}, {}, "", false, false};
+  for (const auto& q : curve) {
+    force.x.push_back(1e3 * q.platen_displacement);
+    force.y.push_back(q.axial_stress * D / 1e6);
+  }
+  io::xy_series peak{
+      "peak: sigma_t = " + io::format_number(std::round(strength / 1e4) / 100) + " MPa",
+      {force.x[ip]},
+      {force.y[ip]},
+      "#111111",
+      false,
+      true};
+  io::xy_plot plot{"paper_brazilian: D = " + io::format_number(p.diameter_mm) + " mm, " +
+                       std::to_string(pk.stats.particles) + " particles",
+                   "Top platen displacement, mm", "Force per unit thickness, MN/m"};
+
+  io::write_file_atomically(out / "curve.csv", brazilian_csv(curve, D));
+  io::write_file_atomically(out / "cracks.csv", io::cracks_csv(log.cracks));
+  io::write_file_atomically(out / "force_displacement.svg", io::xy_svg({force, peak}, plot));
+  io::write_file_atomically(
+      out / "crack_map.svg",
+      io::crack_map_svg(log.cracks, D, D, curve[ip].step,
+                        "Brazilian test cracks (tensile filled, shear open)", &x0, &pk.packing.r));
+  io::write_file_atomically(out / "summary.json", j.str());
+  std::fprintf(stderr,
+               "wrote %s/{curve.csv,cracks.csv,summary.json,crack_map.svg,"
+               "force_displacement.svg}\n",
+               p.out.c_str());
+  std::printf("%s\n", j.str().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  parameters p;
+  try {
+    io::options o = make_options(p);
+    if (!o.parse(argc, argv, std::cout)) return 0;
+    return run(p);
+  } catch (const parameter_error& e) {
+    std::fprintf(stderr, "paper_brazilian: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\npaper_brazilian: error: %s\n", e.what());
+    return 1;
+  }
+}
