@@ -49,7 +49,7 @@ struct rollback {
   std::function<void(double, int, double, double)> on_trial;
 
   void validate() const {
-    require_positive("radial_strain_rate", rate);
+    require_positive("rollback_rate", rate);
     require_positive("rollback_tolerance", tolerance);
     require_positive("rollback_max_velocity", max_velocity);
     require_positive("rollback_initial_velocity", initial_velocity);

@@ -24,10 +24,10 @@ struct loading_options {
   double radial_strain_rate = 0.1;    ///< 1/s, radial controls
   std::int64_t interval = 1000;       ///< steps between rate revisions (paper: 20000)
   double tolerance = 0.05;            ///< rollback tolerance (paper: 5%)
-  double max_velocity = 3.0;          ///< m/s, both directions
-  double servo_time = 2e-4;           ///< s, servo response time
-  double okubo_alpha = 1.0;
-  double ae_rate = 0.05;              ///< J/m/s, AE-rate control
+  double max_velocity = 10.0;         ///< m/s, both directions (3 m/s let a seed run away)
+  double servo_time = 5e-4;           ///< s, servo response time tau
+  double okubo_alpha = 0.5;          ///< with E = 100 GPa (alpha >= 0.7 runs away pre-peak)
+  double ae_rate = 2000;              ///< J/m/s, AE-rate control
   std::int64_t record_every = 200;    ///< steps between curve points
   double stop_fraction = 0.5;         ///< stop once the stress is below this x peak
   double max_axial_strain = 0.02;
@@ -123,24 +123,26 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       }
       out.tracking_error = c.max_error;
     } else {
-      const auto servo_run = [&](auto feedback, double rate, double kp) {
+      // Tuning (tests/control/controllers.cpp): kp = H / (g tau), ti = 4 tau, g the change of the
+      // feedback per unit axial strain: 0.3 for the radial strain, 0.5 for Okubo's variable
+      // (alpha 0.5, E 100 GPa), 4e4 J/m for the AE energy.
+      const auto servo_run = [&](auto feedback, double rate, double g) {
         control::servo<decltype(feedback)> c;
         c.feedback = feedback;
         c.rate = rate;
-        c.kp = kp;
-        c.ti = 5 * l.servo_time;
+        c.kp = H / (g * l.servo_time);
+        c.ti = 4 * l.servo_time;
         c.interval = 50;
         c.max_velocity = l.max_velocity;
         out.why = run_compression(t, c, stop, observe);
         out.tracking_error = c.max_error;
       };
       if (l.control == "servo")
-        servo_run(control::radial_strain{}, l.radial_strain_rate, H / (nu * l.servo_time));
+        servo_run(control::radial_strain{}, l.radial_strain_rate, nu);
       else if (l.control == "okubo")
-        servo_run(control::okubo{l.okubo_alpha, 67.4e9}, l.radial_strain_rate / nu,
-                  H / l.servo_time);
+        servo_run(control::okubo{l.okubo_alpha, 100e9}, l.radial_strain_rate / nu * 0.5, 0.5);
       else if (l.control == "ae")
-        servo_run(control::ae_energy{}, l.ae_rate, 1e-3 * H / l.servo_time);
+        servo_run(control::ae_energy{}, l.ae_rate, 4e4);
       else
         throw parameter_error("control = '" + l.control + "' is not one of axial|radial|servo|okubo|ae");
     }
