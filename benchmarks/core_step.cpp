@@ -3,10 +3,10 @@
 // as ../shared/tools/lean-bond-loop.cpp), the bond kernel and contact detection.
 // items_per_second = particle-steps per second.
 
-#include <benchmark/benchmark.h>
-
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
+
+#include <benchmark/benchmark.h>
 
 namespace {
 
@@ -19,8 +19,8 @@ const specimen::packing& paper_packing() {
 
 template <class M>
 lab::compression_test<M> paper_test() {
-  auto t = lab::make_compression_test<M>(paper_packing(), 0.051, 0.143, {}, settings{}, {},
-                                         1u << 30);
+  auto t =
+      lab::make_compression_test<M>(paper_packing(), 0.051, 0.143, {}, settings{}, {}, 1u << 30);
   t.rig.set_platen_velocity(t.sim, 0.1);
   return t;
 }
@@ -34,9 +34,9 @@ void counters(benchmark::State& state, const simulation<M>& s) {
   if constexpr (M::has_contacts)
     state.counters["contacts"] = static_cast<double>(s.st.contacts.size());
   state.counters["threads"] = 1;
-  state.counters["ns_per_particle_step"] = benchmark::Counter(
-      n * static_cast<double>(state.iterations()) * 1e-9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_particle_step"] =
+      benchmark::Counter(n * static_cast<double>(state.iterations()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // The paper's model, intact specimen, platen moving at 0.1 m/s.

@@ -39,7 +39,8 @@ int run(parameters& p, io::options& opts) {
     lab::loading_options l = p.loading;
     l.control = control;
     std::fprintf(stderr, "%s control...\n", control.c_str());
-    const lab::ucs_outcome o = lab::run_paper_ucs(p.model, l, true, [](const auto&, const auto&) {});
+    const lab::ucs_outcome o =
+        lab::run_paper_ucs(p.model, l, true, [](const auto&, const auto&) {});
     if (!o.control_failure.empty()) {
       std::fprintf(stderr, "%s\n", o.control_failure.c_str());
       rc = 3;

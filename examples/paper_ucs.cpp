@@ -54,9 +54,8 @@ void progress(const rig_type& r, double elapsed, bool final = false) {
   std::fprintf(stderr,
                "\rstep %9llu  axial %7.4f%%  radial %8.4f%%  stress %7.1f MPa  cracks %6llu t "
                "%6llu s  elapsed %6.1f s  left ~%5.0f s   %s",
-               static_cast<unsigned long long>(p.step), 100 * p.axial_strain,
-               100 * p.radial_strain, p.axial_stress / 1e6,
-               static_cast<unsigned long long>(p.tensile_cracks),
+               static_cast<unsigned long long>(p.step), 100 * p.axial_strain, 100 * p.radial_strain,
+               p.axial_stress / 1e6, static_cast<unsigned long long>(p.tensile_cracks),
                static_cast<unsigned long long>(p.shear_cracks), elapsed,
                final ? 0.0 : elapsed * (1 - done) / done, final ? "\n" : "");
 }
@@ -117,11 +116,11 @@ int run(parameters& p) {
   j.key("steps").value(test.sim.st.step);
   j.key("wall_time_s").value(o.wall_seconds);
   j.key("ns_per_particle_step")
-      .value(o.wall_seconds * 1e9 /
-             static_cast<double>(std::max<std::uint64_t>(1, test.sim.st.step + test.rig.rerun_steps)) /
-             static_cast<double>(pk.stats.particles));
-  j.key("stop_reason")
-      .value(o.control_failure.empty() ? lab::to_string(o.why) : "control_failure");
+      .value(
+          o.wall_seconds * 1e9 /
+          static_cast<double>(std::max<std::uint64_t>(1, test.sim.st.step + test.rig.rerun_steps)) /
+          static_cast<double>(pk.stats.particles));
+  j.key("stop_reason").value(o.control_failure.empty() ? lab::to_string(o.why) : "control_failure");
   if (!o.control_failure.empty()) j.key("control_failure").value(o.control_failure);
   j.key("control_intervals").value(test.rig.intervals);
   j.key("rerun_intervals").value(test.rig.reruns);
@@ -136,22 +135,25 @@ int run(parameters& p) {
   j.end_object();
   j.end_object();
 
-  const std::string title = p.loading.control + " control, " +
-                            std::to_string(pk.stats.particles) + " particles";
+  const std::string title =
+      p.loading.control + " control, " + std::to_string(pk.stats.particles) + " particles";
   io::write_file_atomically(out / "curve.csv", io::curve_csv(curve));
   io::write_file_atomically(out / "cracks.csv", io::cracks_csv(test.sim.st.log.cracks));
-  io::write_file_atomically(out / "stress_strain.svg", io::stress_strain_svg(curve, "paper_ucs: " + title));
+  io::write_file_atomically(out / "stress_strain.svg",
+                            io::stress_strain_svg(curve, "paper_ucs: " + title));
   io::write_file_atomically(
       out / "crack_map.svg",
       io::crack_map_svg(test.sim.st.log.cracks, test.rig.width, test.rig.height,
-                        curve[res.peak].step, "cracks, " + title + " (tensile filled, shear open)"));
+                        curve[res.peak].step,
+                        "cracks, " + title + " (tensile filled, shear open)"));
   if (p.snapshots > 0) {
     if (!start_vtk.empty()) io::write_file_atomically(out / "particles_0_start.vtk", start_vtk);
     if (!peak_vtk.empty()) io::write_file_atomically(out / "particles_1_peak.vtk", peak_vtk);
     io::write_file_atomically(out / "particles_2_end.vtk", snapshot_vtk(test.sim));
   }
   io::write_file_atomically(out / "summary.json", j.str());
-  std::fprintf(stderr, "wrote %s/{curve.csv,cracks.csv,summary.json,stress_strain.svg,crack_map.svg%s}\n",
+  std::fprintf(stderr,
+               "wrote %s/{curve.csv,cracks.csv,summary.json,stress_strain.svg,crack_map.svg%s}\n",
                p.out.c_str(), p.snapshots > 0 ? ",particles_*.vtk" : "");
   std::printf("%s\n", j.str().c_str());
   return o.control_failure.empty() ? 0 : 3;

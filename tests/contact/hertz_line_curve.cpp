@@ -3,6 +3,8 @@
 // the tangent against a finite difference, monotonicity, the edge of validity and the errors.
 #include "rockdem/contact/hertz_line_curve.hpp"
 
+#include "rockdem/core/error.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -10,8 +12,6 @@
 #include <numbers>
 #include <string>
 #include <vector>
-
-#include "rockdem/core/error.hpp"
 
 namespace {
 
@@ -31,7 +31,8 @@ double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 // Eq 16-17 literally: b from eq 17, k_nn from eq 16. N/m/m = Pa.
 double eq16_knn(double E, double nu, double r1, double r2, double P) {
   const double b = std::sqrt(32.0 * (1.0 - nu * nu) / (pi * E) * r1 * r2 / (r1 + r2) * P);
-  return pi * E / (2.0 * (1.0 - nu * nu) * (2.0 / 3.0 + std::log(4.0 * r1 / b) + std::log(4.0 * r2 / b)));
+  return pi * E /
+         (2.0 * (1.0 - nu * nu) * (2.0 / 3.0 + std::log(4.0 * r1 / b) + std::log(4.0 * r2 / b)));
 }
 
 // Eq 18-19 literally.
@@ -50,8 +51,8 @@ std::vector<double> log_space(double lo, double hi, int n) {
 
 // Curves over the paper's radius range (0.3-0.6 mm), unequal pairs included.
 std::vector<hertz_line_curve> paper_curves() {
-  return {disk_disk_curve(Ep, nup, 0.3e-3, 0.3e-3), disk_disk_curve(Ep, nup, 0.3e-3, 0.6e-3),
-          disk_disk_curve(Ep, nup, 0.6e-3, 0.6e-3), disk_disk_curve(Ep, nup, 0.37e-3, 0.52e-3),
+  return {disk_disk_curve(Ep, nup, 0.3e-3, 0.3e-3),  disk_disk_curve(Ep, nup, 0.3e-3, 0.6e-3),
+          disk_disk_curve(Ep, nup, 0.6e-3, 0.6e-3),  disk_disk_curve(Ep, nup, 0.37e-3, 0.52e-3),
           disk_wall_curve(Ep, nup, Ew, nuw, 0.3e-3), disk_wall_curve(Ep, nup, Ew, nuw, 0.6e-3),
           disk_wall_curve(Ep, nup, Ew, nuw, 0.45e-3)};
 }
@@ -166,8 +167,8 @@ TEST_CASE("hertz_line_curve: zero-force limit, P ~ delta / ln(1/delta)") {
       CHECK(ratio < 1.5);
     }
     // Smallest doubles: no underflow, no NaN.
-    for (double delta : {1e-300, std::numeric_limits<double>::min(),
-                         std::numeric_limits<double>::denorm_min()}) {
+    for (double delta :
+         {1e-300, std::numeric_limits<double>::min(), std::numeric_limits<double>::denorm_min()}) {
       const double P = c.force(delta);
       CHECK(std::isfinite(P));
       CHECK(P > 0.0);

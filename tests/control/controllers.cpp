@@ -50,7 +50,6 @@
 //    limits are symmetric), and no crack, hence no energy, comes until the stress is back above
 //    its previous maximum, so the energy then lags for a few ms (seed 4: 5.7 J/m behind after a
 //    44 MPa unloading). A servo that may only hold, not unload, when ahead would avoid this.
-#include <doctest/doctest.h>
 #include <rockdem/control/axial_strain.hpp>
 #include <rockdem/control/concepts.hpp>
 #include <rockdem/control/feedback.hpp>
@@ -58,6 +57,8 @@
 #include <rockdem/control/servo.hpp>
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
+
+#include <doctest/doctest.h>
 
 #include <algorithm>
 #include <chrono>
@@ -84,8 +85,8 @@ static_assert(control::Feedback<control::okubo, sim_type, rig_type>);
 static_assert(control::Feedback<control::ae_energy, sim_type, rig_type>);
 static_assert(!control::Feedback<control::axial_strain, sim_type, rig_type>);
 
-constexpr double tau = 5e-4;          // s, servo response time (see the tuning rule above)
-constexpr double H = 0.143;           // m, specimen height (the paper's)
+constexpr double tau = 5e-4;  // s, servo response time (see the tuning rule above)
+constexpr double H = 0.143;   // m, specimen height (the paper's)
 constexpr std::uint64_t record_every = 100;
 
 test_type make_test(std::uint64_t seed = 1) {
@@ -206,7 +207,8 @@ TEST_CASE("servo<radial_strain> holds the radial strain on its ramp before the p
   c.interval = 50;
   c.max_velocity = 3.0;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto why = lab::run_compression(t, c, just_past_the_peak(), [](const auto&, const auto&) {});
+  const auto why =
+      lab::run_compression(t, c, just_past_the_peak(), [](const auto&, const auto&) {});
   const double secs = seconds_since(t0);
   const auto& cv = t.rig.curve;
   const std::size_t ip = measure::peak_index(cv);
@@ -215,11 +217,13 @@ TEST_CASE("servo<radial_strain> holds the radial strain on its ramp before the p
   const auto r = track(cv, 0, ip, cv[0].time, -cv[0].radial_strain, rate, 8 * tau,
                        [](const measure::curve_point& p) { return -p.radial_strain; });
   MESSAGE("radial servo: peak " << cv[ip].axial_stress / 1e6 << " MPa at t = " << cv[ip].time
-          << " s, target there " << y_peak << "; " << r.points << " points after 8 tau: "
-          << 100 * r.fraction() << "% within 5%, median error " << 100 * r.median
-          << "%, max |e| " << r.max_abs << " = " << 100 * r.max_abs / y_peak
-          << "% of y*(peak); servo's own max |e| " << c.max_error << " (start-up included); "
-          << t.sim.st.step << " steps, " << secs << " s, stop " << std::string(lab::to_string(why)));
+                                << " s, target there " << y_peak << "; " << r.points
+                                << " points after 8 tau: " << 100 * r.fraction()
+                                << "% within 5%, median error " << 100 * r.median << "%, max |e| "
+                                << r.max_abs << " = " << 100 * r.max_abs / y_peak
+                                << "% of y*(peak); servo's own max |e| " << c.max_error
+                                << " (start-up included); " << t.sim.st.step << " steps, " << secs
+                                << " s, stop " << std::string(lab::to_string(why)));
   CHECK(why == lab::stop_reason::post_peak);
   CHECK(r.points > 100);
   CHECK(r.fraction() >= 0.85);
@@ -242,7 +246,8 @@ TEST_CASE("servo<okubo> holds axial strain - alpha stress / E on its ramp before
   };
   const double y0 = y(t.rig.curve.front());
   const auto t0 = std::chrono::steady_clock::now();
-  const auto why = lab::run_compression(t, c, just_past_the_peak(), [](const auto&, const auto&) {});
+  const auto why =
+      lab::run_compression(t, c, just_past_the_peak(), [](const auto&, const auto&) {});
   const double secs = seconds_since(t0);
   const auto& cv = t.rig.curve;
   const std::size_t ip = measure::peak_index(cv);
@@ -251,12 +256,14 @@ TEST_CASE("servo<okubo> holds axial strain - alpha stress / E on its ramp before
   const auto r = track(cv, 0, ip, cv[0].time, y0, rate, 8 * tau, y);
   const auto post = track(cv, ip + 1, cv.size() - 1, cv[0].time, y0, rate, 0, y);
   MESSAGE("Okubo servo (alpha " << alpha << ", E " << E / 1e9 << " GPa): peak "
-          << cv[ip].axial_stress / 1e6 << " MPa at t = " << cv[ip].time << " s; " << r.points
-          << " points after 8 tau: " << 100 * r.fraction() << "% within 5%, median "
-          << 100 * r.median << "%, max |e| " << r.max_abs << " = " << 100 * r.max_abs / y_peak
-          << "% of y*(peak); after the peak (" << post.points << " points to 90% of it): max |e| "
-          << 100 * post.max_abs / y_peak << "% of y*(peak); " << t.sim.st.step << " steps, " << secs
-          << " s, stop " << std::string(lab::to_string(why)));
+                                << cv[ip].axial_stress / 1e6 << " MPa at t = " << cv[ip].time
+                                << " s; " << r.points << " points after 8 tau: "
+                                << 100 * r.fraction() << "% within 5%, median " << 100 * r.median
+                                << "%, max |e| " << r.max_abs << " = " << 100 * r.max_abs / y_peak
+                                << "% of y*(peak); after the peak (" << post.points
+                                << " points to 90% of it): max |e| " << 100 * post.max_abs / y_peak
+                                << "% of y*(peak); " << t.sim.st.step << " steps, " << secs
+                                << " s, stop " << std::string(lab::to_string(why)));
   CHECK(why == lab::stop_reason::post_peak);
   CHECK(r.points > 100);
   CHECK(r.fraction() >= 0.95);
@@ -300,13 +307,14 @@ TEST_CASE("servo<ae_energy> holds the cumulative AE energy on its ramp once crac
     v_min = std::min(v_min, cv[i].platen_velocity);
     s_max = std::max(s_max, cv[i].axial_stress);
   }
-  MESSAGE("AE servo: switched at t = " << t_switch << " s, " << switch_stress / 1e6 << " MPa, "
-          << E0 << " J/m; after " << window << " s: " << t.sim.st.log.energy << " J/m (target "
-          << E0 + rise << "), " << t.sim.st.log.cracks.size() << " cracks, stress max "
-          << s_max / 1e6 << " MPa; " << r.points << " points: median |e| " << r.median * 100
-          << "% of the rise, max |e| " << r.max_abs << " J/m = " << 100 * r.max_abs / rise
-          << "% of the " << rise << " J/m rise; slowest platen " << v_min << " m/s; "
-          << t.sim.st.step << " steps, " << secs << " s");
+  MESSAGE("AE servo: switched at t = "
+          << t_switch << " s, " << switch_stress / 1e6 << " MPa, " << E0 << " J/m; after " << window
+          << " s: " << t.sim.st.log.energy << " J/m (target " << E0 + rise << "), "
+          << t.sim.st.log.cracks.size() << " cracks, stress max " << s_max / 1e6 << " MPa; "
+          << r.points << " points: median |e| " << r.median * 100 << "% of the rise, max |e| "
+          << r.max_abs << " J/m = " << 100 * r.max_abs / rise << "% of the " << rise
+          << " J/m rise; slowest platen " << v_min << " m/s; " << t.sim.st.step << " steps, "
+          << secs << " s");
   REQUIRE(E0 > 0);
   CHECK(r.points > 100);
   CHECK(r.median <= 0.15);
@@ -314,7 +322,8 @@ TEST_CASE("servo<ae_energy> holds the cumulative AE energy on its ramp once crac
   CHECK(std::abs(t.sim.st.log.energy - (E0 + rise)) <= 0.3 * rise);
 }
 
-TEST_CASE("rollback: the rerun limit ends with control_error, the state left at the interval start") {
+TEST_CASE(
+    "rollback: the rerun limit ends with control_error, the state left at the interval start") {
   test_type t = make_test();
   control::axial_strain pre;
   pre.velocity = 0.1;
@@ -324,8 +333,8 @@ TEST_CASE("rollback: the rerun limit ends with control_error, the state left at 
 
   control::rollback<> c;
   c.rate = 0.1;
-  c.interval = 1000;       // halved on failure to 500, 250, 125 (interval / 8)
-  c.tolerance = 1e-7;      // unreachable
+  c.interval = 1000;   // halved on failure to 500, 250, 125 (interval / 8)
+  c.tolerance = 1e-7;  // unreachable
   c.max_reruns = 2;
   c.accept_best = false;
   c.start(t.sim, t.rig);

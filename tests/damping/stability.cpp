@@ -2,10 +2,11 @@
 // the computed bound is tight for the undamped lattice, the semi-implicit dashpots keep it, and
 // explicit dashpots cut it by about an order of magnitude. m is a particle's mass, k a bond's kn.
 
+#include <rockdem/rockdem.hpp>
+
 #include <doctest/doctest.h>
 
 #include <random>
-#include <rockdem/rockdem.hpp>
 
 namespace {
 
@@ -65,9 +66,8 @@ outcome shake(double fraction, int steps) {
 
 using undamped = model<bond::timoshenko_beam, contact::none, damping::none>;
 using semi_implicit = model<bond::timoshenko_beam, contact::none, damping::critical_viscous<>>;
-using explicit_damped =
-    model<bond::timoshenko_beam, contact::none,
-          damping::critical_viscous<damping::explicit_forward>>;
+using explicit_damped = model<bond::timoshenko_beam, contact::none,
+                              damping::critical_viscous<damping::explicit_forward>>;
 
 }  // namespace
 

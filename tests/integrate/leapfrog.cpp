@@ -115,8 +115,7 @@ TEST_CASE("leapfrog: semi-implicit damping solves (M + 2 dt B) u' = (M + dt B) u
     Mb << b.xx, b.xy, b.xw, b.xy, b.yy, b.yw, b.xw, b.yw, b.ww;
     const Eigen::Matrix3d Md = Eigen::Vector3d(m, m, I).asDiagonal().toDenseMatrix();
     const Eigen::Matrix3d A = Md + 2 * dt * Mb;
-    const Eigen::Vector3d rhs =
-        (Md + dt * Mb) * u0 + dt * Eigen::Vector3d(0.4, 1.1, -0.25);
+    const Eigen::Vector3d rhs = (Md + dt * Mb) * u0 + dt * Eigen::Vector3d(0.4, 1.1, -0.25);
     leapfrog::advance(p, l, dt, 0.0);
     const Eigen::Vector3d u1(p.v[0].x(), p.v[0].y(), p.rot.omega[0]);
     CHECK((A * u1 - rhs).norm() < 1e-13 * rhs.norm());
@@ -140,8 +139,9 @@ TEST_CASE("leapfrog: semi-implicit damping solves (M + 2 dt B) u' = (M + dt B) u
     A << m + 2 * dt * b.xx, 2 * dt * b.xy, 2 * dt * b.xy, m + 2 * dt * b.yy;
     Eigen::Matrix2d B;
     B << b.xx, b.xy, b.xy, b.yy;
-    const Eigen::Vector2d rhs = (m * Eigen::Matrix2d::Identity() + dt * B) *
-                                    Eigen::Vector2d(-0.5, 0.9) + dt * Eigen::Vector2d(2.0, -1.0);
+    const Eigen::Vector2d rhs =
+        (m * Eigen::Matrix2d::Identity() + dt * B) * Eigen::Vector2d(-0.5, 0.9) +
+        dt * Eigen::Vector2d(2.0, -1.0);
     leapfrog::advance(p, l, dt, 0.0);
     CHECK((A * Eigen::Vector2d(p.v[0].x(), p.v[0].y()) - rhs).norm() < 1e-13 * rhs.norm());
   }

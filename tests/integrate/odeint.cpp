@@ -193,7 +193,7 @@ TEST_CASE("bonded lattice: adapter and engine differ by a second-order term") {
   for (int k = 0; k < 2; ++k) {
     auto sim = lattice(1.0 / (1 << k));
     const ig::odeint_system<undamped> sys(sim);
-      rockdem::run(sim, 200);
+    rockdem::run(sim, 200);
     g[k] = relative_gap(adapter_accelerations(sys, sim), engine_accelerations(sim));
     strain[k] = max_strain(sim);
     CAPTURE(strain[k]);

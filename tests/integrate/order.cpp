@@ -55,9 +55,7 @@ sim_type lattice(double dt) {
 /// @brief rockdem's own leapfrog, through rockdem::run.
 struct leapfrog_engine {
   static constexpr int order = rockdem::integrate::leapfrog::order;
-  static void run(sim_type& sim, std::size_t steps) {
-    rockdem::run(sim, steps);
-  }
+  static void run(sim_type& sim, std::size_t steps) { rockdem::run(sim, steps); }
 };
 
 /// @brief An odeint stepper through the adapter (integrate_odeint), with its declared order.

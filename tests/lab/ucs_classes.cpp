@@ -29,11 +29,12 @@
 // completely), with no interval accepted out of tolerance; secant E of the two controls within
 // 0.9% of each other (3% allowed). With the target rate doubled (0.2 /s) the radial peak fell up
 // to 17% below the axial one (seed 4) and E differed by 2.5%, so 0.1 /s is kept.
-#include <doctest/doctest.h>
 #include <rockdem/control/axial_strain.hpp>
 #include <rockdem/control/rollback.hpp>
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
+
+#include <doctest/doctest.h>
 
 #include <chrono>
 #include <cmath>
@@ -48,11 +49,11 @@ using M = paper_model;
 using test_type = lab::compression_test<M>;
 
 constexpr std::size_t particles = 500;
-constexpr double axial_velocity = 0.1;     // m/s
-constexpr double radial_rate = 0.1;        // 1/s, d(-radial strain)/dt
-constexpr std::uint64_t interval = 1000;   // steps between rate revisions
-constexpr double tolerance = 0.05;         // paper: 5%
-constexpr double max_velocity = 10.0;      // m/s, platen speed limit, both directions
+constexpr double axial_velocity = 0.1;       // m/s
+constexpr double radial_rate = 0.1;          // 1/s, d(-radial strain)/dt
+constexpr std::uint64_t interval = 1000;     // steps between rate revisions
+constexpr double tolerance = 0.05;           // paper: 5%
+constexpr double max_velocity = 10.0;        // m/s, platen speed limit, both directions
 constexpr std::uint64_t record_every = 125;  // divides every interval length (1000 .. 125)
 
 lab::specimen_options specimen_of(std::uint64_t seed) {
@@ -90,9 +91,9 @@ struct outcome {
   lab::stop_reason why{};
   double ucs = 0, seconds = 0;
   std::uint64_t steps = 0, intervals = 0, reruns = 0, rerun_steps = 0, misses = 0;
-  double max_error = 0;          ///< controller's largest accepted relative error
-  std::uint64_t off_target = 0;  ///< intervals ending more than 5% off the target (our count)
-  double worst_in_tolerance = 0; ///< our largest relative error among the others
+  double max_error = 0;           ///< controller's largest accepted relative error
+  std::uint64_t off_target = 0;   ///< intervals ending more than 5% off the target (our count)
+  double worst_in_tolerance = 0;  ///< our largest relative error among the others
 };
 
 outcome finish(const test_type& t, lab::stop_reason why, double seconds) {
@@ -137,8 +138,10 @@ outcome run_radial(std::uint64_t seed) {
   const auto watch = [&](const simulation<M>& s, const lab::rig<M>& r) {
     const double target = radial_rate * s.st.time;
     const double err = std::abs(-r.radial_strain(s) - target) / target;
-    if (err > tolerance * (1 + 1e-9)) ++off;
-    else worst = std::max(worst, err);
+    if (err > tolerance * (1 + 1e-9))
+      ++off;
+    else
+      worst = std::max(worst, err);
   };
   const auto t0 = std::chrono::steady_clock::now();
   const auto why = lab::run_compression(t, c, stop_rule(), watch);
@@ -166,8 +169,8 @@ void check_same_state(const state<M>& a, const state<M>& b) {
   for (std::size_t k = 0; k < a.bonds.size(); ++k) {
     const auto &p = a.bonds[k], &q = b.bonds[k];
     if (!(p.a == q.a && p.b == q.b && p.s.kn == q.s.kn && p.s.ks == q.s.ks &&
-          p.s.diameter == q.s.diameter && p.s.d0 == q.s.d0 && p.s.fs == q.s.fs &&
-          p.s.m == q.s.m && p.c == q.c))
+          p.s.diameter == q.s.diameter && p.s.d0 == q.s.d0 && p.s.fs == q.s.fs && p.s.m == q.s.m &&
+          p.c == q.c))
       ++bond_diff;
   }
   CHECK(bond_diff == 0);
@@ -206,9 +209,8 @@ void check_same_curve(const std::vector<measure::curve_point>& a,
     if (!(p.step == q.step && p.time == q.time && p.axial_strain == q.axial_strain &&
           p.radial_strain == q.radial_strain && p.axial_stress == q.axial_stress &&
           p.platen_velocity == q.platen_velocity &&
-          p.platen_displacement == q.platen_displacement &&
-          p.tensile_cracks == q.tensile_cracks && p.shear_cracks == q.shear_cracks &&
-          p.ae_energy == q.ae_energy))
+          p.platen_displacement == q.platen_displacement && p.tensile_cracks == q.tensile_cracks &&
+          p.shear_cracks == q.shear_cracks && p.ae_energy == q.ae_energy))
       ++diff;
   }
   CHECK(diff == 0);
@@ -238,25 +240,32 @@ TEST_CASE("same specimen, same laws: axial control is Class I, radial rollback c
     const std::size_t ia = measure::peak_index(ca), ir = measure::peak_index(cr);
     MESSAGE("seed " << seed << ", " << particles << " particles requested");
     MESSAGE("axial control:  UCS " << ax.ucs / 1e6 << " MPa, E " << ax.elastic.youngs_modulus / 1e9
-            << " GPa, nu " << ax.elastic.poissons_ratio << ", " << std::string(measure::to_string(ax.kind))
-            << ", " << ax.steps << " steps, " << ax.seconds << " s, stop " << std::string(lab::to_string(ax.why)));
-    MESSAGE("radial control: UCS " << rad.ucs / 1e6 << " MPa, E "
-            << rad.elastic.youngs_modulus / 1e9 << " GPa, nu " << rad.elastic.poissons_ratio
-            << ", " << std::string(measure::to_string(rad.kind)) << ", " << rad.steps << " steps, "
-            << rad.seconds << " s, stop " << std::string(lab::to_string(rad.why)));
+                                   << " GPa, nu " << ax.elastic.poissons_ratio << ", "
+                                   << std::string(measure::to_string(ax.kind)) << ", " << ax.steps
+                                   << " steps, " << ax.seconds << " s, stop "
+                                   << std::string(lab::to_string(ax.why)));
+    MESSAGE("radial control: UCS "
+            << rad.ucs / 1e6 << " MPa, E " << rad.elastic.youngs_modulus / 1e9 << " GPa, nu "
+            << rad.elastic.poissons_ratio << ", " << std::string(measure::to_string(rad.kind))
+            << ", " << rad.steps << " steps, " << rad.seconds << " s, stop "
+            << std::string(lab::to_string(rad.why)));
     MESSAGE("rollback: " << rad.intervals << " intervals accepted, " << rad.reruns
-            << " reruns costing " << rad.rerun_steps << " steps (" << 100.0 * rad.rerun_steps / rad.steps
-            << "% on top of the " << rad.steps << " kept), " << rad.misses
-            << " accepted out of tolerance; largest error of the others "
-            << 100 * rad.worst_in_tolerance << "% (controller's own: " << 100 * rad.max_error << "%)");
+                         << " reruns costing " << rad.rerun_steps << " steps ("
+                         << 100.0 * rad.rerun_steps / rad.steps << "% on top of the " << rad.steps
+                         << " kept), " << rad.misses
+                         << " accepted out of tolerance; largest error of the others "
+                         << 100 * rad.worst_in_tolerance
+                         << "% (controller's own: " << 100 * rad.max_error << "%)");
     MESSAGE("axial strain at the peak / lowest after it with the stress below 95%: radial control "
-            << 100 * cr[ir].axial_strain << "% / " << [&] {
-                 double m = cr[ir].axial_strain;
-                 for (std::size_t i = ir; i < cr.size(); ++i)
-                   if (cr[i].axial_stress < 0.95 * cr[ir].axial_stress)
-                     m = std::min(m, cr[i].axial_strain);
-                 return 100 * m;
-               }() << "%");
+            << 100 * cr[ir].axial_strain << "% / " <<
+            [&] {
+              double m = cr[ir].axial_strain;
+              for (std::size_t i = ir; i < cr.size(); ++i)
+                if (cr[i].axial_stress < 0.95 * cr[ir].axial_stress)
+                  m = std::min(m, cr[i].axial_strain);
+              return 100 * m;
+            }()
+            << "%");
 
     // Both runs found a peak and went well past it (not stopped by the strain or step limit).
     CHECK(ax.why == lab::stop_reason::post_peak);
@@ -291,10 +300,11 @@ TEST_CASE("same specimen, same laws: axial control is Class I, radial rollback c
     CHECK(rad.misses <= 5);
 
     // Same pre-peak behaviour (conclusion 2): secant E within 3%.
-    const double dE =
-        std::abs(rad.elastic.youngs_modulus - ax.elastic.youngs_modulus) / ax.elastic.youngs_modulus;
+    const double dE = std::abs(rad.elastic.youngs_modulus - ax.elastic.youngs_modulus) /
+                      ax.elastic.youngs_modulus;
     MESSAGE("secant E: axial " << ax.elastic.youngs_modulus / 1e9 << " GPa, radial "
-            << rad.elastic.youngs_modulus / 1e9 << " GPa, difference " << 100 * dE << "%");
+                               << rad.elastic.youngs_modulus / 1e9 << " GPa, difference "
+                               << 100 * dE << "%");
     CHECK(dE < 0.03);
   }
 }
@@ -321,9 +331,10 @@ TEST_CASE("snapshot and restore: re-running an interval at the same rate is bit-
   std::size_t sliding = 0;
   for (const auto& c : first.contacts) sliding += c.s.tangential.fs != 0;
   REQUIRE(sliding > 0);
-  MESSAGE("interval of " << n << " steps from step " << saved.step << ": " << first.broken - saved.broken
-          << " bonds broke, " << first.rebuilds - saved.rebuilds << " rebuilds, " << sliding
-          << " contacts with tangential force");
+  MESSAGE("interval of " << n << " steps from step " << saved.step << ": "
+                         << first.broken - saved.broken << " bonds broke, "
+                         << first.rebuilds - saved.rebuilds << " rebuilds, " << sliding
+                         << " contacts with tangential force");
 
   restore(t.sim, saved);
   t.rig.truncate(points);
@@ -363,8 +374,8 @@ TEST_CASE("rollback: the accepted interval carries no trace of the rejected tria
     const std::uint64_t steps = t.sim.st.step - before.step;
     total_reruns += reruns;
     total_rerun_steps += rerun_steps;
-    MESSAGE("interval " << k << ": " << steps << " steps accepted at " << c.velocity << " m/s after "
-            << reruns << " reruns (" << rerun_steps << " steps)");
+    MESSAGE("interval " << k << ": " << steps << " steps accepted at " << c.velocity
+                        << " m/s after " << reruns << " reruns (" << rerun_steps << " steps)");
     CHECK(t.rig.intervals == rig_before.intervals + 1);
     CHECK(t.rig.platen_velocity(t.sim) == c.velocity);
 

@@ -7,8 +7,9 @@
 //  - Class I (axial strain keeps growing after the peak) against Class II (it falls back while
 //    the stress falls, path OABDE of Fig 1), and the borderline cases of the tolerance;
 //  - the index of the peak.
-#include <doctest/doctest.h>
 #include <rockdem/measure/curve.hpp>
+
+#include <doctest/doctest.h>
 
 #include <cmath>
 #include <string>
@@ -19,9 +20,9 @@ namespace {
 using rockdem::measure::behaviour;
 using rockdem::measure::curve_point;
 
-constexpr double E = 67.4e9;     // Pa (Table 1, Aspo diorite)
-constexpr double nu = 0.27;      // (Table 1)
-constexpr double peak = 200e6;   // Pa
+constexpr double E = 67.4e9;    // Pa (Table 1, Aspo diorite)
+constexpr double nu = 0.27;     // (Table 1)
+constexpr double peak = 200e6;  // Pa
 constexpr double knee = 0.6 * peak;
 
 curve_point pt(double eps1, double eps2, double sigma) {
@@ -150,7 +151,8 @@ TEST_CASE("classify: borderline curves") {
     c.push_back(pt(0.95 * eps_peak, base[ip].radial_strain, 0.98 * peak));
     c.push_back(pt(0.90 * eps_peak, base[ip].radial_strain, 0.97 * peak));
     for (int i = 1; i <= 50; ++i)
-      c.push_back(pt(eps_peak * (1.0 + 0.01 * i), base[ip].radial_strain, peak * (0.97 - 0.01 * i)));
+      c.push_back(
+          pt(eps_peak * (1.0 + 0.01 * i), base[ip].radial_strain, peak * (0.97 - 0.01 * i)));
     CHECK(classify(c) == behaviour::class_I);
     // With the drop threshold at 99% of the peak the retreat counts.
     CHECK(classify(c, 0.02, 0.99) == behaviour::class_II);

@@ -4,8 +4,9 @@
 //  - place_gauges picks the particles nearest to the middles of the edges at 90% span;
 //  - place_local_gauges numbers the 3 x 3 regions 1..9 row by row from the top left (element
 //    k-1 is region k), and a deformation confined to one region shows only in its gauges.
-#include <doctest/doctest.h>
 #include <rockdem/measure/gauges.hpp>
+
+#include <doctest/doctest.h>
 
 #include <cmath>
 #include <vector>
@@ -39,10 +40,10 @@ struct grid {
 TEST_CASE("eq 25-26 by hand: positive in shortening, radial strain negative on widening") {
   // Four monitored particles: 2 (bottom) and 4 (top) of the axial gauge, 1 (left) and 3 (right)
   // of the radial one, plus a bystander.
-  std::vector<vec2> x{{0.025, 0.010}, {0.025, 0.130}, {0.004, 0.070}, {0.045, 0.070},
-                      {0.020, 0.060}};
-  rockdem::measure::gauge axial{0, 1, 1, 0.120};  // y4^0 - y2^0 = 0.12 m
-  rockdem::measure::gauge radial{2, 3, 0, 0.041}; // x3^0 - x1^0 = 0.041 m
+  std::vector<vec2> x{
+      {0.025, 0.010}, {0.025, 0.130}, {0.004, 0.070}, {0.045, 0.070}, {0.020, 0.060}};
+  rockdem::measure::gauge axial{0, 1, 1, 0.120};   // y4^0 - y2^0 = 0.12 m
+  rockdem::measure::gauge radial{2, 3, 0, 0.041};  // x3^0 - x1^0 = 0.041 m
   CHECK(axial.strain(x) == doctest::Approx(0.0).epsilon(1e-12).scale(1.0));
   CHECK(radial.strain(x) == doctest::Approx(0.0).epsilon(1e-12).scale(1.0));
 

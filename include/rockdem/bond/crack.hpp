@@ -2,10 +2,10 @@
 /// @file
 /// @brief Crack records: the paper's classification (criteria 1-3) and AE energy (eq 15).
 
+#include "rockdem/core/types.hpp"
+
 #include <cmath>
 #include <cstdint>
-
-#include "rockdem/core/types.hpp"
 
 namespace rockdem::bond {
 
@@ -30,15 +30,15 @@ constexpr double ae_energy(double fn, double fs, double kn, double ks) {
 
 /// @brief One bond breakage: when, where, how, and the energy it released.
 struct crack {
-  double time = 0;           ///< s
-  std::uint64_t step = 0;    ///< step number at which the bond broke
-  vec2 position{0, 0};       ///< bond midpoint, m
-  index_t a = 0, b = 0;      ///< the two particles of the broken bond
+  double time = 0;         ///< s
+  std::uint64_t step = 0;  ///< step number at which the bond broke
+  vec2 position{0, 0};     ///< bond midpoint, m
+  index_t a = 0, b = 0;    ///< the two particles of the broken bond
   crack_mode mode = crack_mode::tensile;
   break_criterion criterion = break_criterion::tension;
-  double sigma = 0;          ///< eq 13 normal stress at failure, Pa (negative: tension)
-  double tau = 0;            ///< eq 14 shear stress at failure, Pa
-  double energy = 0;         ///< eq 15 AE energy, J/m
+  double sigma = 0;   ///< eq 13 normal stress at failure, Pa (negative: tension)
+  double tau = 0;     ///< eq 14 shear stress at failure, Pa
+  double energy = 0;  ///< eq 15 AE energy, J/m
   bool operator==(const crack&) const = default;
 };
 

@@ -11,11 +11,11 @@ namespace rockdem::bond {
 /// so both lever arms are d/2; with d = L at rest this is eq 2's L/2, and using the current d/2
 /// makes a rigid rotation of the pair give exactly zero shear velocity (objectivity).
 struct kinematics {
-  vec2 n;             ///< unit normal from a to b
-  double distance;    ///< current centre distance d, m
-  double vn;          ///< (v_b - v_a) . n, m/s (positive when the pair separates)
-  double vs;          ///< (v_b - v_a) . t - (d/2)(w_a + w_b), m/s (eq 2, rate form)
-  double dw;          ///< w_b - w_a, rad/s (eq 3, rate form)
+  vec2 n;           ///< unit normal from a to b
+  double distance;  ///< current centre distance d, m
+  double vn;        ///< (v_b - v_a) . n, m/s (positive when the pair separates)
+  double vs;        ///< (v_b - v_a) . t - (d/2)(w_a + w_b), m/s (eq 2, rate form)
+  double dw;        ///< w_b - w_a, rad/s (eq 3, rate form)
 };
 
 /// @brief Spring forces of a bond, per unit thickness, in the bond frame. `fn > 0` is

@@ -2,9 +2,9 @@
 /// @file
 /// @brief "No bond": a granular scene. The engine stores no bond list and runs no bond loop.
 
-#include <optional>
-
 #include "rockdem/bond/concepts.hpp"
+
+#include <optional>
 
 namespace rockdem::bond {
 

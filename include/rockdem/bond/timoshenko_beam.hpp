@@ -3,23 +3,23 @@
 /// @brief The paper's bond: normal, shear and rotational springs (eq 1-5) with Timoshenko-beam
 /// stiffnesses (eq 9-12), bond stresses (eq 13-14) and breakage (section 2.2).
 
-#include <optional>
-
 #include "rockdem/bond/concepts.hpp"
 #include "rockdem/core/error.hpp"
+
+#include <optional>
 
 namespace rockdem::bond {
 
 /// @brief Geometry and stiffness of one bond between radii r_a and r_b (per unit thickness).
 struct beam_stiffness {
-  double length;     ///< L = r_a + r_b (eq 4), m
-  double diameter;   ///< D = 2 * 2 r_a r_b / (r_a + r_b) (eq 5), m
-  double area;       ///< A = D * 1, m^2/m
-  double inertia;    ///< I = D^3 / 12, m^4/m
-  double phi;        ///< shear-deformation parameter of eq 10
-  double kn;         ///< E A / L (eq 9), N/m/m
-  double ks;         ///< 12 E I / ((1 + phi) L^3) (eq 10), N/m/m
-  double ktheta;     ///< E I / L (eq 11), N m/m/rad
+  double length;    ///< L = r_a + r_b (eq 4), m
+  double diameter;  ///< D = 2 * 2 r_a r_b / (r_a + r_b) (eq 5), m
+  double area;      ///< A = D * 1, m^2/m
+  double inertia;   ///< I = D^3 / 12, m^4/m
+  double phi;       ///< shear-deformation parameter of eq 10
+  double kn;        ///< E A / L (eq 9), N/m/m
+  double ks;        ///< 12 E I / ((1 + phi) L^3) (eq 10), N/m/m
+  double ktheta;    ///< E I / L (eq 11), N m/m/rad
 };
 
 /// @brief Eq 4-5 and 9-12 for a bond between radii r_a, r_b of a particle material with Young's
@@ -47,10 +47,10 @@ constexpr beam_stiffness timoshenko_stiffness(double E, double nu, double kappa,
 /// and the moment are integrated in rate form (eq 2-3) and stored in the bond frame, so they
 /// turn with the bond.
 struct timoshenko_beam {
-  double youngs_modulus = 146.0e9;   ///< E_p, Pa (Table 2, Case 1)
-  double poissons_ratio = 0.2;       ///< nu_p (Table 2)
-  double tensile_strength = 60.0e6;  ///< sigma_c, Pa (Table 2)
-  double shear_strength = 245.0e6;   ///< tau_c, Pa (Table 2)
+  double youngs_modulus = 146.0e9;      ///< E_p, Pa (Table 2, Case 1)
+  double poissons_ratio = 0.2;          ///< nu_p (Table 2)
+  double tensile_strength = 60.0e6;     ///< sigma_c, Pa (Table 2)
+  double shear_strength = 245.0e6;      ///< tau_c, Pa (Table 2)
   double shear_correction = 5.0 / 6.0;  ///< kappa of eq 10, rectangular section
 
   static constexpr bool has_bonds = true;

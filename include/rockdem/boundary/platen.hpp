@@ -2,10 +2,10 @@
 /// @file
 /// @brief Rigid flat platens (walls): a plane that moves with a prescribed velocity.
 
-#include <string>
-
 #include "rockdem/core/error.hpp"
 #include "rockdem/core/types.hpp"
+
+#include <string>
 
 namespace rockdem::boundary {
 
@@ -13,13 +13,13 @@ namespace rockdem::boundary {
 /// modulus and Poisson's ratio enter the particle-wall Hertz law (eq 18-19); its friction
 /// coefficient is separate from the particles' (Table 2: 0.3 against 0.5).
 struct platen {
-  vec2 point{0, 0};         ///< a point of the plane, m
-  vec2 normal{0, 1};        ///< unit normal pointing into the specimen
-  vec2 velocity{0, 0};      ///< prescribed velocity, m/s (set by a loading controller)
+  vec2 point{0, 0};                 ///< a point of the plane, m
+  vec2 normal{0, 1};                ///< unit normal pointing into the specimen
+  vec2 velocity{0, 0};              ///< prescribed velocity, m/s (set by a loading controller)
   double youngs_modulus = 200.0e9;  ///< E_w, Pa (steel, Table 2)
   double poissons_ratio = 0.3;      ///< nu_w (Table 2)
   double friction = 0.3;            ///< mu for particle-wall contacts (Table 2)
-  vec2 force{0, 0};         ///< total force the platen received in the last step, N/m
+  vec2 force{0, 0};                 ///< total force the platen received in the last step, N/m
 
   /// @brief Signed distance of a point from the plane, positive on the specimen side.
   double distance(const vec2& x) const { return (x - point).dot(normal); }

@@ -3,12 +3,12 @@
 /// @brief The paper's contact law for unbonded pairs: 2D Hertz line contact (eq 16-19) in total
 /// form, shear stiffness ratio (eq 20-21), Coulomb friction (eq 24), no tension.
 
-#include <cmath>
-
 #include "rockdem/contact/concepts.hpp"
 #include "rockdem/contact/friction.hpp"
 #include "rockdem/contact/hertz_line_curve.hpp"
 #include "rockdem/core/error.hpp"
+
+#include <cmath>
 
 namespace rockdem::contact {
 
@@ -103,7 +103,7 @@ private:
     }
     force f;
     f.fn = c.force(delta);
-    f.kn = f.fn / delta;  // secant k_nn (eq 16 / eq 18)
+    f.kn = f.fn / delta;          // secant k_nn (eq 16 / eq 18)
     f.ks = shear_ratio() * f.kn;  // eq 20
     f.fs = Friction::slide(t, f.ks, vs, dt, f.fn, mu);
     return f;

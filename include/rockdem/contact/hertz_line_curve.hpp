@@ -23,12 +23,12 @@
 /// P* = exp(beta/gamma - 1): above P* the overlap would decrease with the force, the curve has no
 /// inverse and eq 16-19 are outside their validity. The curve is used on [0, P*] only.
 
+#include "rockdem/core/error.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
-
-#include "rockdem/core/error.hpp"
 
 namespace rockdem::contact {
 

@@ -3,9 +3,9 @@
 /// @brief Axial strain control: the top platen moves down at constant speed, the bottom one is
 /// fixed (section 3.2).
 
-#include <cstdint>
-
 #include "rockdem/core/error.hpp"
+
+#include <cstdint>
 
 namespace rockdem::control {
 

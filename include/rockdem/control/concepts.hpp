@@ -18,8 +18,8 @@ public:
 /// control interval (at least one step) and leaves the test in an accepted state.
 template <class C, class Sim, class Rig>
 concept LoadingController = requires(C& c, Sim& sim, Rig& rig) {
-  { c.start(sim, rig) };
-  { c.advance(sim, rig) };
+  {c.start(sim, rig)};
+  {c.advance(sim, rig)};
 };
 
 /// @brief A feedback variable: a scalar read off the test that should grow at a constant rate.

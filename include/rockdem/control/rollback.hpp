@@ -4,17 +4,17 @@
 /// every interval; an interval whose feedback error exceeds the tolerance is rolled back to its
 /// start (exact state restore) and re-run with a corrected rate.
 
+#include "rockdem/control/concepts.hpp"
+#include "rockdem/control/feedback.hpp"
+#include "rockdem/core/error.hpp"
+#include "rockdem/sim/build.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <sstream>
 #include <vector>
-
-#include "rockdem/control/concepts.hpp"
-#include "rockdem/control/feedback.hpp"
-#include "rockdem/core/error.hpp"
-#include "rockdem/sim/build.hpp"
 
 namespace rockdem::control {
 
@@ -29,19 +29,19 @@ namespace rockdem::control {
 template <class Feedback = radial_strain>
 struct rollback {
   Feedback feedback{};
-  double rate = 1.0;                ///< dy*/dt, units of y per s
-  std::uint64_t interval = 20000;   ///< steps per interval (paper: 20000)
-  double tolerance = 0.05;          ///< relative error allowed at the end of an interval
-  int max_reruns = 12;              ///< trials per interval length before halving it
-  std::uint64_t min_interval = 0;   ///< shortest interval when halving; 0 = interval / 8
+  double rate = 1.0;               ///< dy*/dt, units of y per s
+  std::uint64_t interval = 20000;  ///< steps per interval (paper: 20000)
+  double tolerance = 0.05;         ///< relative error allowed at the end of an interval
+  int max_reruns = 12;             ///< trials per interval length before halving it
+  std::uint64_t min_interval = 0;  ///< shortest interval when halving; 0 = interval / 8
   /// @brief When even the shortest interval misses the tolerance: accept its best trial and go on
   /// (counted in `misses`), or stop with control_error. The run also stops once `max_misses`
   /// intervals have been accepted out of tolerance.
   bool accept_best = true;
   std::uint64_t max_misses = 50;
-  std::uint64_t misses = 0;          ///< intervals accepted out of tolerance
-  double max_velocity = 0.5;        ///< m/s, both directions
-  double initial_velocity = 0.05;   ///< m/s, the first interval's first trial
+  std::uint64_t misses = 0;        ///< intervals accepted out of tolerance
+  double max_velocity = 0.5;       ///< m/s, both directions
+  double initial_velocity = 0.05;  ///< m/s, the first interval's first trial
 
   double y0 = 0, t0 = 0, velocity = 0, response = 0;  // response: dy per metre of platen travel
   double max_error = 0;                               ///< largest accepted relative error
@@ -76,7 +76,8 @@ struct rollback {
   /// tried again, down to `min_interval`; the next intervals grow back to `interval`.
   template <class Sim, class Rig>
   void advance(Sim& s, Rig& r) {
-    const std::uint64_t shortest = min_interval ? min_interval : std::max<std::uint64_t>(1, interval / 8);
+    const std::uint64_t shortest =
+        min_interval ? min_interval : std::max<std::uint64_t>(1, interval / 8);
     if (current_ == 0) current_ = interval;
     for (std::uint64_t len = current_;; len /= 2) {
       const bool last = len / 2 < shortest;
@@ -88,9 +89,11 @@ struct rollback {
         std::ostringstream m;
         m << "rollback control: no platen rate in [-" << max_velocity << ", " << max_velocity
           << "] m/s keeps the feedback within " << tolerance * 100 << "% at t = " << s.st.time
-          << " s, even over " << len << " steps (" << max_reruns
-          << " trials each)";
-        if (accept_best) m << " and " << misses - 1 << " intervals were already accepted out of tolerance (max_misses " << max_misses << ")";
+          << " s, even over " << len << " steps (" << max_reruns << " trials each)";
+        if (accept_best)
+          m << " and " << misses - 1
+            << " intervals were already accepted out of tolerance (max_misses " << max_misses
+            << ")";
         m << "; raise max_velocity, max_reruns, max_misses or tolerance, or lower the rate";
         throw control_error(m.str());
       }
@@ -109,7 +112,8 @@ private:
     const double goal = target(s.st.time + T);
     const double scale = std::max(std::abs(goal), rate * T);
     double v = velocity;
-    if (response > 0) v = std::clamp((goal - y_start) / (response * T), -max_velocity, max_velocity);
+    if (response > 0)
+      v = std::clamp((goal - y_start) / (response * T), -max_velocity, max_velocity);
     double v_prev = 0, f_prev = 0;
     bool have_prev = false;
     double best_v = v, best_f = INFINITY;
@@ -147,7 +151,8 @@ private:
         next = v - f * (v - v_prev) / (f - f_prev);
       } else {
         const double resp = v != 0 ? (y_end - y_start) / (v * T) : 0.0;
-        next = resp > 0 ? (goal - y_start) / (resp * T) : v - std::copysign(0.5 * std::max(std::abs(v), 1e-3), f);
+        next = resp > 0 ? (goal - y_start) / (resp * T)
+                        : v - std::copysign(0.5 * std::max(std::abs(v), 1e-3), f);
       }
       v_prev = v;
       f_prev = f;

@@ -4,13 +4,13 @@
 /// variable (radial strain, Okubo's combination, AE energy) follows a ramp. No rollback: the
 /// cheaper alternative to the paper's method.
 
-#include <algorithm>
-#include <cmath>
-#include <cstdint>
-
 #include "rockdem/control/concepts.hpp"
 #include "rockdem/control/feedback.hpp"
 #include "rockdem/core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 
 namespace rockdem::control {
 
@@ -21,14 +21,14 @@ namespace rockdem::control {
 template <class Feedback = radial_strain>
 struct servo {
   Feedback feedback{};
-  double rate = 1.0;               ///< dy*/dt, units of y per s
-  double kp = 1.0;                 ///< m/s per unit of y
-  double ti = 1e-3;                ///< integral time, s
-  double max_velocity = 0.5;       ///< m/s
-  std::uint64_t interval = 50;     ///< steps between speed updates
+  double rate = 1.0;            ///< dy*/dt, units of y per s
+  double kp = 1.0;              ///< m/s per unit of y
+  double ti = 1e-3;             ///< integral time, s
+  double max_velocity = 0.5;    ///< m/s
+  std::uint64_t interval = 50;  ///< steps between speed updates
 
   double y0 = 0, t0 = 0, integral = 0;
-  double max_error = 0;            ///< largest |e| seen, units of y
+  double max_error = 0;  ///< largest |e| seen, units of y
 
   void validate() const {
     require_positive("servo_rate", rate);

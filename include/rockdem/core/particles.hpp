@@ -2,10 +2,10 @@
 /// @file
 /// @brief Particle data, structure of arrays, and the per-step loads the force passes produce.
 
+#include "rockdem/core/types.hpp"
+
 #include <cstddef>
 #include <vector>
-
-#include "rockdem/core/types.hpp"
 
 namespace rockdem {
 
@@ -27,17 +27,19 @@ struct rotation_fields<false> {
 template <bool Rotational>
 struct particle_store {
   static constexpr bool rotational = Rotational;
-  std::vector<vec2> x;          ///< centre, m
-  std::vector<vec2> v;          ///< velocity, m/s (leapfrog: at the half step)
-  std::vector<double> r;        ///< radius, m
-  std::vector<double> inv_mass; ///< 1 / m, m/kg (per unit thickness)
+  std::vector<vec2> x;           ///< centre, m
+  std::vector<vec2> v;           ///< velocity, m/s (leapfrog: at the half step)
+  std::vector<double> r;         ///< radius, m
+  std::vector<double> inv_mass;  ///< 1 / m, m/kg (per unit thickness)
   [[no_unique_address]] rotation_fields<Rotational> rot;
 
   std::size_t size() const { return x.size(); }
   double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
   double omega(std::size_t i) const {
-    if constexpr (Rotational) return rot.omega[i];
-    else return 0.0;
+    if constexpr (Rotational)
+      return rot.omega[i];
+    else
+      return 0.0;
   }
   bool operator==(const particle_store&) const = default;
 };

@@ -3,6 +3,7 @@
 /// @brief Basic types: the 2D vector, indices, the perpendicular and the 2D cross product.
 
 #include <Eigen/Core>
+
 #include <cstdint>
 
 namespace rockdem {

@@ -15,7 +15,7 @@ concept Damper = requires(const D& d, double m, double k) {
   { D::viscous } -> std::convertible_to<bool>;
   { D::local } -> std::convertible_to<bool>;
   { D::implicit } -> std::convertible_to<bool>;
-  { d.validate() };
+  {d.validate()};
   { d.coefficient(m, k) } -> std::same_as<double>;
   { d.local_factor() } -> std::same_as<double>;
 };

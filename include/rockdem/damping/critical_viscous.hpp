@@ -2,11 +2,11 @@
 /// @file
 /// @brief The paper's critical viscous contact damping (eq 6-8 for bonds, eq 22-23 for contacts).
 
-#include <cmath>
-#include <type_traits>
-
 #include "rockdem/core/error.hpp"
 #include "rockdem/damping/concepts.hpp"
+
+#include <cmath>
+#include <type_traits>
 
 namespace rockdem::damping {
 

@@ -3,12 +3,12 @@
 /// @brief The explicit central-difference (leapfrog) scheme of DEM codes, in translation and
 /// rotation, with the dashpots of a viscous damper taken semi-implicitly.
 
+#include "rockdem/core/particles.hpp"
+#include "rockdem/integrate/concepts.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <limits>
-
-#include "rockdem/core/particles.hpp"
-#include "rockdem/integrate/concepts.hpp"
 
 namespace rockdem::integrate {
 

@@ -5,6 +5,8 @@
 /// (`{"name": value, ...}`) fill. Flags override the file. Every error is one line that names
 /// the flag or key.
 
+#include "rockdem/core/error.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -16,8 +18,6 @@
 #include <utility>
 #include <variant>
 #include <vector>
-
-#include "rockdem/core/error.hpp"
 
 namespace rockdem::io {
 
@@ -84,8 +84,7 @@ private:
                           what);
   }
   void ws() {
-    while (!at_end() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r'))
-      ++i_;
+    while (!at_end() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
   }
   void expect(char c) {
     if (peek() != c) {
@@ -106,12 +105,23 @@ private:
         if (at_end()) fail("truncated escape");
         const char e = s_[i_++];
         switch (e) {
-          case '"': out += '"'; break;
-          case '\\': out += '\\'; break;
-          case '/': out += '/'; break;
-          case 'n': out += '\n'; break;
-          case 't': out += '\t'; break;
-          default: fail(std::string("unsupported escape \\") + e);
+          case '"':
+            out += '"';
+            break;
+          case '\\':
+            out += '\\';
+            break;
+          case '/':
+            out += '/';
+            break;
+          case 'n':
+            out += '\n';
+            break;
+          case 't':
+            out += '\t';
+            break;
+          default:
+            fail(std::string("unsupported escape \\") + e);
         }
       } else {
         out += c;
@@ -169,14 +179,30 @@ public:
   /// @brief A real parameter in [lo, hi] (or (lo, hi] when `open_lo`).
   options& real(std::string name, double& ref, double lo, double hi, std::string help,
                 bool open_lo = false) {
-    entries_.push_back({std::move(name), std::move(help), kind::real, &ref, nullptr, nullptr, lo,
-                        hi, open_lo, {}});
+    entries_.push_back({std::move(name),
+                        std::move(help),
+                        kind::real,
+                        &ref,
+                        nullptr,
+                        nullptr,
+                        lo,
+                        hi,
+                        open_lo,
+                        {}});
     return *this;
   }
   options& integer(std::string name, std::int64_t& ref, std::int64_t lo, std::int64_t hi,
                    std::string help) {
-    entries_.push_back({std::move(name), std::move(help), kind::integer, nullptr, &ref, nullptr,
-                        static_cast<double>(lo), static_cast<double>(hi), false, {}});
+    entries_.push_back({std::move(name),
+                        std::move(help),
+                        kind::integer,
+                        nullptr,
+                        &ref,
+                        nullptr,
+                        static_cast<double>(lo),
+                        static_cast<double>(hi),
+                        false,
+                        {}});
     return *this;
   }
   options& text(std::string name, std::string& ref, std::string help) {
@@ -301,9 +327,12 @@ private:
   }
   static std::string current(const entry& e) {
     switch (e.k) {
-      case kind::real: return rockdem::detail::format_value(*e.d);
-      case kind::integer: return std::to_string(*e.i);
-      default: return *e.s;
+      case kind::real:
+        return rockdem::detail::format_value(*e.d);
+      case kind::integer:
+        return std::to_string(*e.i);
+      default:
+        return *e.s;
     }
   }
   void set_number(entry& e, double v, const std::string& where) {
@@ -312,7 +341,8 @@ private:
     if (below || !(v <= e.hi))
       throw parameter_error(where + " = " + rockdem::detail::format_value(v) +
                             " is outside the allowed range " + (e.open_lo ? "(" : "[") +
-                            rockdem::detail::format_value(e.lo) + ", " + rockdem::detail::format_value(e.hi) + "]");
+                            rockdem::detail::format_value(e.lo) + ", " +
+                            rockdem::detail::format_value(e.hi) + "]");
     if (e.k == kind::integer) {
       if (v != std::floor(v)) throw parameter_error(where + " must be an integer");
       *e.i = static_cast<std::int64_t>(v);

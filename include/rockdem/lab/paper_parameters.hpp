@@ -3,15 +3,15 @@
 /// @brief The paper's model parameters (Table 2, Case 1) as one value, with the options that let
 /// the example programs and the calibration set every one of them from flags or a config file.
 
-#include <cstdint>
-#include <limits>
-#include <string>
-
 #include "rockdem/boundary/platen.hpp"
 #include "rockdem/io/options.hpp"
 #include "rockdem/lab/ucs.hpp"
 #include "rockdem/sim/model.hpp"
 #include "rockdem/sim/simulation.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <string>
 
 namespace rockdem::lab {
 

@@ -4,32 +4,32 @@
 /// control until the stress has fallen past the peak, and read off UCS, E, nu and the class.
 /// Used by the examples (paper_ucs, paper_local_strain) and by calibration.
 
-#include <chrono>
-#include <cstdint>
-#include <optional>
-#include <string>
-
 #include "rockdem/control/axial_strain.hpp"
 #include "rockdem/control/rollback.hpp"
 #include "rockdem/control/servo.hpp"
 #include "rockdem/lab/paper_parameters.hpp"
 #include "rockdem/lab/ucs.hpp"
 
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+
 namespace rockdem::lab {
 
 /// @brief How the test is loaded and when it stops.
 struct loading_options {
-  std::string control = "radial";     ///< axial | radial | servo | okubo | ae
-  double platen_velocity = 0.1;       ///< m/s, axial control
-  double radial_strain_rate = 0.1;    ///< 1/s, radial controls
-  std::int64_t interval = 1000;       ///< steps between rate revisions (paper: 20000)
-  double tolerance = 0.05;            ///< rollback tolerance (paper: 5%)
-  double max_velocity = 10.0;         ///< m/s, both directions (3 m/s let a seed run away)
-  double servo_time = 5e-4;           ///< s, servo response time tau
-  double okubo_alpha = 0.5;          ///< with E = 100 GPa (alpha >= 0.7 runs away pre-peak)
-  double ae_rate = 2000;              ///< J/m/s, AE-rate control
-  std::int64_t record_every = 200;    ///< steps between curve points
-  double stop_fraction = 0.5;         ///< stop once the stress is below this x peak
+  std::string control = "radial";   ///< axial | radial | servo | okubo | ae
+  double platen_velocity = 0.1;     ///< m/s, axial control
+  double radial_strain_rate = 0.1;  ///< 1/s, radial controls
+  std::int64_t interval = 1000;     ///< steps between rate revisions (paper: 20000)
+  double tolerance = 0.05;          ///< rollback tolerance (paper: 5%)
+  double max_velocity = 10.0;       ///< m/s, both directions (3 m/s let a seed run away)
+  double servo_time = 5e-4;         ///< s, servo response time tau
+  double okubo_alpha = 0.5;         ///< with E = 100 GPa (alpha >= 0.7 runs away pre-peak)
+  double ae_rate = 2000;            ///< J/m/s, AE-rate control
+  std::int64_t record_every = 200;  ///< steps between curve points
+  double stop_fraction = 0.5;       ///< stop once the stress is below this x peak
   double max_axial_strain = 0.02;
 
   void add_to(io::options& o) {
@@ -37,8 +37,8 @@ struct loading_options {
              "loading control: axial strain; radial strain with rollback (paper); PI servo on "
              "radial strain; servo on Okubo's strain - alpha stress/E; servo on AE energy")
         .real("platen_velocity", platen_velocity, 0, 100, "axial control platen speed, m/s", true)
-        .real("radial_strain_rate", radial_strain_rate, 0, 1e3,
-              "target radial strain rate, 1/s", true)
+        .real("radial_strain_rate", radial_strain_rate, 0, 1e3, "target radial strain rate, 1/s",
+              true)
         .integer("interval", interval, 1, 100'000'000, "steps between platen-rate revisions")
         .real("tolerance", tolerance, 0, 1, "rollback tolerance on the radial strain", true)
         .real("max_velocity", max_velocity, 0, 1000, "platen speed limit, m/s", true)
@@ -46,8 +46,8 @@ struct loading_options {
         .real("okubo_alpha", okubo_alpha, 0, 10, "Okubo's alpha")
         .real("ae_rate", ae_rate, 0, 1e6, "target AE energy rate, J/m/s", true)
         .integer("record_every", record_every, 1, 100'000'000, "steps between curve points")
-        .real("stop_fraction", stop_fraction, 0, 1,
-              "stop when the stress falls below this x peak", true)
+        .real("stop_fraction", stop_fraction, 0, 1, "stop when the stress falls below this x peak",
+              true)
         .real("max_axial_strain", max_axial_strain, 0, 1, "stop at this axial strain", true);
   }
 };
@@ -64,11 +64,11 @@ struct ucs_outcome {
 
 /// @brief Macroscopic results read off the curve.
 struct ucs_results {
-  double ucs = 0;                     ///< Pa
+  double ucs = 0;  ///< Pa
   std::optional<measure::elastic_constants> elastic;
-  std::string elastic_error;          ///< why E and nu could not be read, if so
+  std::string elastic_error;  ///< why E and nu could not be read, if so
   measure::behaviour behaviour = measure::behaviour::class_I;
-  std::size_t peak = 0;               ///< index of the peak in the curve
+  std::size_t peak = 0;  ///< index of the peak in the curve
 };
 
 inline ucs_results analyse(const std::vector<measure::curve_point>& curve) {
@@ -144,7 +144,8 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       else if (l.control == "ae")
         servo_run(control::ae_energy{}, l.ae_rate, 4e4);
       else
-        throw parameter_error("control = '" + l.control + "' is not one of axial|radial|servo|okubo|ae");
+        throw parameter_error("control = '" + l.control +
+                              "' is not one of axial|radial|servo|okubo|ae");
     }
   } catch (const control::control_error& e) {
     out.control_failure = e.what();

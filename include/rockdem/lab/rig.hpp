@@ -3,13 +3,13 @@
 /// @brief The loading rig of a compression test: two platens, the gauges, and the recorder of
 /// the curve. Controllers move the top platen through it; measurements read through it.
 
-#include <array>
-#include <cstdint>
-#include <vector>
-
 #include "rockdem/measure/curve.hpp"
 #include "rockdem/measure/gauges.hpp"
 #include "rockdem/sim/step.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
 
 namespace rockdem::lab {
 
@@ -20,14 +20,16 @@ struct rig {
   double width = 0, height = 0;     ///< specimen size, m
   double top0 = 0;                  ///< initial top platen position (y), m
   measure::region_gauges gauges;
-  bool local = false;               ///< record the 3 x 3 local strains too
+  bool local = false;  ///< record the 3 x 3 local strains too
   std::array<measure::region_gauges, 9> local_gauges{};
-  std::uint64_t record_every = 100; ///< steps between recorded points
+  std::uint64_t record_every = 100;  ///< steps between recorded points
   std::vector<measure::curve_point> curve;
   std::vector<std::array<double, 9>> local_axial;  ///< local axial strains at each point
   std::uint64_t intervals = 0, reruns = 0, rerun_steps = 0;
 
-  double axial_strain(const simulation<M>& s) const { return gauges.axial_strain(s.st.particles.x); }
+  double axial_strain(const simulation<M>& s) const {
+    return gauges.axial_strain(s.st.particles.x);
+  }
   double radial_strain(const simulation<M>& s) const {
     return gauges.radial_strain(s.st.particles.x);
   }

@@ -4,25 +4,25 @@
 /// fixed bottom platen and a top platen driven by a loading controller, with gauges and
 /// crack log, run until the stress has fallen well below its peak.
 
-#include <chrono>
-#include <cstdint>
-#include <functional>
-#include <string>
-
 #include "rockdem/lab/rig.hpp"
 #include "rockdem/measure/curve.hpp"
 #include "rockdem/sim/build.hpp"
 #include "rockdem/specimen/constructive_packing.hpp"
 
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+
 namespace rockdem::lab {
 
 /// @brief The specimen of a compression test (Table 2 defaults).
 struct specimen_options {
-  double width = 0.051;    ///< m
-  double height = 0.143;   ///< m
+  double width = 0.051;       ///< m
+  double height = 0.143;      ///< m
   std::size_t particles = 0;  ///< 0: the paper's radii; else radii scaled to give about this many
-  double r_min = 0.3e-3;   ///< m (used when particles = 0)
-  double r_max = 0.6e-3;   ///< m (used when particles = 0; the ratio is kept when scaling)
+  double r_min = 0.3e-3;      ///< m (used when particles = 0)
+  double r_max = 0.6e-3;      ///< m (used when particles = 0; the ratio is kept when scaling)
   std::uint64_t seed = 1;
 
   void validate() const {
@@ -69,9 +69,8 @@ struct compression_test {
 /// the lowest and highest particles, gauges at 90% span (Fig 5). `platen` gives the platen
 /// material (Table 2: steel, E 200 GPa, nu 0.3, friction 0.3).
 template <class M>
-compression_test<M> make_compression_test(const specimen::packing& pk, double width,
-                                          double height, const laws<M>& law,
-                                          const settings& cfg,
+compression_test<M> make_compression_test(const specimen::packing& pk, double width, double height,
+                                          const laws<M>& law, const settings& cfg,
                                           const boundary::platen& platen = {},
                                           std::uint64_t record_every = 100, bool local = false) {
   specimen_input in{pk.x, pk.y, pk.r, {}};
@@ -106,10 +105,10 @@ compression_test<M> make_compression_test(const specimen::packing& pk, double wi
 
 /// @brief When to stop a compression test.
 struct stop_options {
-  double post_peak_fraction = 0.5;  ///< stop once the stress falls below this fraction of the peak
-  double min_peak_stress = 1e6;     ///< Pa: a peak must exceed this to count
-  double min_crack_fraction = 0.02; ///< and the specimen must have broken this fraction of bonds
-  double max_axial_strain = 0.02;   ///< stop at this axial strain whatever happens
+  double post_peak_fraction = 0.5;   ///< stop once the stress falls below this fraction of the peak
+  double min_peak_stress = 1e6;      ///< Pa: a peak must exceed this to count
+  double min_crack_fraction = 0.02;  ///< and the specimen must have broken this fraction of bonds
+  double max_axial_strain = 0.02;    ///< stop at this axial strain whatever happens
   std::uint64_t max_steps = 50'000'000;
 
   void validate() const {
@@ -123,9 +122,12 @@ enum class stop_reason { post_peak, max_strain, max_steps };
 
 inline const char* to_string(stop_reason r) {
   switch (r) {
-    case stop_reason::post_peak: return "post_peak";
-    case stop_reason::max_strain: return "max_axial_strain";
-    default: return "max_steps";
+    case stop_reason::post_peak:
+      return "post_peak";
+    case stop_reason::max_strain:
+      return "max_axial_strain";
+    default:
+      return "max_steps";
   }
 }
 

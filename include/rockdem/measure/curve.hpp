@@ -4,6 +4,8 @@
 /// Poisson's ratio (section 3.1: between the stress at radial strain -0.01% and at 50% of the
 /// peak), and whether the curve is Class I or Class II (Fig 1).
 
+#include "rockdem/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,35 +13,36 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/core/error.hpp"
-
 namespace rockdem::measure {
 
 /// @brief One recorded point of a test.
 struct curve_point {
   std::uint64_t step = 0;
-  double time = 0;                ///< s
-  double axial_strain = 0;        ///< eq 25, positive in shortening
-  double radial_strain = 0;       ///< eq 26, negative when the specimen widens
-  double axial_stress = 0;        ///< Pa, positive in compression
-  double platen_velocity = 0;     ///< m/s, positive when loading
-  double platen_displacement = 0; ///< m, positive when loading
+  double time = 0;                 ///< s
+  double axial_strain = 0;         ///< eq 25, positive in shortening
+  double radial_strain = 0;        ///< eq 26, negative when the specimen widens
+  double axial_stress = 0;         ///< Pa, positive in compression
+  double platen_velocity = 0;      ///< m/s, positive when loading
+  double platen_displacement = 0;  ///< m, positive when loading
   std::uint64_t tensile_cracks = 0;
   std::uint64_t shear_cracks = 0;
-  double ae_energy = 0;           ///< cumulative eq 15 energy, J/m
+  double ae_energy = 0;  ///< cumulative eq 15 energy, J/m
 };
 
 enum class behaviour { class_I, class_II };
 
-inline const char* to_string(behaviour b) { return b == behaviour::class_I ? "class_I" : "class_II"; }
+inline const char* to_string(behaviour b) {
+  return b == behaviour::class_I ? "class_I" : "class_II";
+}
 
 /// @brief Index of the peak stress.
 inline std::size_t peak_index(const std::vector<curve_point>& c) {
   if (c.empty()) throw parameter_error("curve: no points");
-  return static_cast<std::size_t>(
-      std::max_element(c.begin(), c.end(),
-                       [](const auto& a, const auto& b) { return a.axial_stress < b.axial_stress; }) -
-      c.begin());
+  return static_cast<std::size_t>(std::max_element(c.begin(), c.end(),
+                                                   [](const auto& a, const auto& b) {
+                                                     return a.axial_stress < b.axial_stress;
+                                                   }) -
+                                  c.begin());
 }
 
 /// @brief Secant elastic constants of section 3.1.
@@ -71,11 +74,13 @@ inline elastic_constants secant_moduli(const std::vector<curve_point>& c,
   for (std::size_t i = 1; i <= ip; ++i) {
     const auto &a = c[i - 1], &b = c[i];
     if (!lo && b.radial_strain <= radial_threshold && a.radial_strain > radial_threshold)
-      lo = detail::lerp(a, b, (radial_threshold - a.radial_strain) / (b.radial_strain - a.radial_strain));
+      lo = detail::lerp(a, b,
+                        (radial_threshold - a.radial_strain) / (b.radial_strain - a.radial_strain));
     if (!hi && b.axial_stress >= target && a.axial_stress < target)
       hi = detail::lerp(a, b, (target - a.axial_stress) / (b.axial_stress - a.axial_stress));
   }
-  if (!lo) throw parameter_error("secant moduli: the radial strain never reaches -0.01% before the peak");
+  if (!lo)
+    throw parameter_error("secant moduli: the radial strain never reaches -0.01% before the peak");
   if (!hi) throw parameter_error("secant moduli: the stress never reaches 50% of the peak");
   if (!(hi->axial_strain > lo->axial_strain))
     throw parameter_error(
@@ -101,7 +106,7 @@ inline behaviour classify(const std::vector<curve_point>& c, double tolerance = 
   for (std::size_t i = ip; i < c.size(); ++i)
     if (c[i].axial_stress < drop * s_peak) eps_min = std::min(eps_min, c[i].axial_strain);
   return eps_peak - eps_min > tolerance * std::abs(eps_peak) ? behaviour::class_II
-                                                              : behaviour::class_I;
+                                                             : behaviour::class_I;
 }
 
 }  // namespace rockdem::measure

@@ -3,13 +3,13 @@
 /// @brief Strain gauges as in the paper (Fig 5, eq 25-26): pairs of monitored particles whose
 /// change of distance gives the axial and radial strain, positive in shortening.
 
+#include "rockdem/core/error.hpp"
+#include "rockdem/core/types.hpp"
+
 #include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include "rockdem/core/error.hpp"
-#include "rockdem/core/types.hpp"
 
 namespace rockdem::measure {
 
@@ -78,8 +78,8 @@ inline std::array<region_gauges, 9> place_local_gauges(const std::vector<vec2>& 
   std::array<region_gauges, 9> g;
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col)
-      g[3 * row + col] = place_gauges(x, x0 + col * w / 3.0, y0 + (2 - row) * h / 3.0, w / 3.0,
-                                      h / 3.0, span);
+      g[3 * row + col] =
+          place_gauges(x, x0 + col * w / 3.0, y0 + (2 - row) * h / 3.0, w / 3.0, h / 3.0, span);
   return g;
 }
 

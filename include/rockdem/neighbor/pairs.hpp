@@ -4,15 +4,15 @@
 /// reference it is tested against. A pair (i, j), i < j, is a candidate when the gap between the
 /// disks is below the Verlet skin and the pair is not bonded.
 
+#include "rockdem/core/error.hpp"
+#include "rockdem/core/types.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include "rockdem/core/error.hpp"
-#include "rockdem/core/types.hpp"
 
 namespace rockdem::neighbor {
 
@@ -84,8 +84,8 @@ public:
     for (std::size_t i = 0; i < n; ++i) {
       // Checked per point: min/max skip a NaN, whose cell index would then be undefined.
       if (!x[i].allFinite())
-        throw instability_error("contact detection: the position of particle " +
-                                std::to_string(i) + " is not finite");
+        throw instability_error("contact detection: the position of particle " + std::to_string(i) +
+                                " is not finite");
       lo = lo.cwiseMin(x[i]);
       hi = hi.cwiseMax(x[i]);
       rmax = std::max(rmax, r[i]);

@@ -2,10 +2,10 @@
 /// @file
 /// @brief The crack log: every bond breakage (time, step, position, mode, sigma, tau, AE energy).
 
+#include "rockdem/bond/crack.hpp"
+
 #include <cstddef>
 #include <vector>
-
-#include "rockdem/bond/crack.hpp"
 
 namespace rockdem::observe {
 

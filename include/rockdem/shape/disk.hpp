@@ -2,9 +2,9 @@
 /// @file
 /// @brief The 2D disk: a cylinder of unit thickness.
 
-#include <numbers>
-
 #include "rockdem/shape/concepts.hpp"
+
+#include <numbers>
 
 namespace rockdem::shape {
 
@@ -16,7 +16,9 @@ struct disk {
     return density * std::numbers::pi * radius * radius;
   }
   /// @brief Polar moment of inertia per unit thickness, kg m: m r^2 / 2.
-  static constexpr double inertia(double mass, double radius) { return 0.5 * mass * radius * radius; }
+  static constexpr double inertia(double mass, double radius) {
+    return 0.5 * mass * radius * radius;
+  }
 };
 
 static_assert(Shape<disk>);

@@ -3,11 +3,11 @@
 /// @brief Building a simulation: validation of every parameter, bonds from the given pairs, the
 /// first neighbour lists and the time step.
 
-#include <set>
-#include <string>
-
 #include "rockdem/sim/step.hpp"
 #include "rockdem/sim/time_step.hpp"
+
+#include <set>
+#include <string>
 
 namespace rockdem {
 
@@ -17,8 +17,8 @@ inline void validate_geometry(const specimen_input& in) {
   const std::size_t n = in.r.size();
   if (in.x.size() != n || in.y.size() != n)
     throw parameter_error("specimen: x, y and r must have the same length (" +
-                          std::to_string(in.x.size()) + ", " + std::to_string(in.y.size()) +
-                          ", " + std::to_string(n) + ")");
+                          std::to_string(in.x.size()) + ", " + std::to_string(in.y.size()) + ", " +
+                          std::to_string(n) + ")");
   if (n == 0) throw parameter_error("specimen: no particles");
   for (std::size_t i = 0; i < n; ++i) {
     require_positive("radius of particle " + std::to_string(i), in.r[i]);
@@ -124,7 +124,7 @@ simulation<M> make_simulation(const specimen_input& in, std::vector<boundary::pl
                               ") joins two particles at the same position");
       bond_record<M> bd{a, b, law.bond.make_state(p.r[a], p.r[b], d0), {}};
       if constexpr (M::damper::viscous) {
-        const double mij = damping::pair_mass(p.mass(a), p.mass(b));  // eq 8
+        const double mij = damping::pair_mass(p.mass(a), p.mass(b));             // eq 8
         bd.c.cn = law.damper.coefficient(mij, law.bond.normal_stiffness(bd.s));  // eq 6
         bd.c.cs = law.damper.coefficient(mij, law.bond.shear_stiffness(bd.s));   // eq 7
       }

@@ -31,8 +31,8 @@ namespace rockdem {
 template <bond::BondLaw Bond = bond::timoshenko_beam,
           contact::ContactLaw Contact = contact::hertz_line<>,
           damping::Damper Damper = damping::critical_viscous<>,
-          integrate::Integrator Integrator = integrate::leapfrog,
-          class Log = observe::crack_log, shape::Shape Shape = shape::disk>
+          integrate::Integrator Integrator = integrate::leapfrog, class Log = observe::crack_log,
+          shape::Shape Shape = shape::disk>
 struct model {
   using bond_law = Bond;
   using contact_law = Contact;

@@ -4,16 +4,16 @@
 /// scratch (rebuilt every step). Stepping, time-step selection and measurement are free functions
 /// in other headers; nothing here does I/O.
 
-#include <cstdint>
-#include <type_traits>
-#include <utility>
-#include <vector>
-
 #include "rockdem/boundary/platen.hpp"
 #include "rockdem/core/error.hpp"
 #include "rockdem/core/particles.hpp"
 #include "rockdem/neighbor/pairs.hpp"
 #include "rockdem/sim/model.hpp"
+
+#include <cstdint>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace rockdem {
 
@@ -64,9 +64,10 @@ struct state {
   [[no_unique_address]] std::conditional_t<M::has_bonds, std::vector<bond_record<M>>, empty_list>
       bonds;
   [[no_unique_address]] std::conditional_t<M::has_contacts, std::vector<contact_record<M>>,
-                                           empty_list> contacts;
-  [[no_unique_address]] std::conditional_t<M::has_contacts,
-                                           std::vector<wall_contact_record<M>>, empty_list>
+                                           empty_list>
+      contacts;
+  [[no_unique_address]] std::conditional_t<M::has_contacts, std::vector<wall_contact_record<M>>,
+                                           empty_list>
       wall_contacts;
   std::vector<boundary::platen> walls;
   [[no_unique_address]] typename M::log_type log;
@@ -75,7 +76,7 @@ struct state {
   double time = 0;                    ///< s
   std::uint64_t step = 0;
   std::uint64_t rebuilds = 0;
-  std::uint64_t broken = 0;           ///< bonds broken so far
+  std::uint64_t broken = 0;  ///< bonds broken so far
 };
 
 /// @brief Scratch reused every step; never part of a snapshot.
@@ -85,7 +86,7 @@ struct scratch {
   neighbor::cell_list cells;
   neighbor::exclusion excluded;
   neighbor::pair_list pairs;
-  neighbor::pair_list broken;  ///< bonds broken in this step
+  neighbor::pair_list broken;                             ///< bonds broken in this step
   std::vector<std::pair<std::size_t, vec2>> wall_spring;  ///< (wall contact, spring force)
   std::vector<double> wall_cn, wall_cs, wall_lever;
 };
@@ -100,12 +101,12 @@ struct laws {
 
 /// @brief Numerical settings of a scene.
 struct settings {
-  double density = 2742.0;           ///< particle density, kg/m^3 (Table 2)
-  double time_step = 0.0;            ///< s; 0 = time_step_fraction * the computed stable bound
-  double time_step_fraction = 0.8;   ///< fraction of the stable bound used when time_step = 0
-  double skin = 0.0;                 ///< Verlet skin, m; 0 = 0.2 * mean radius
-  bool check_time_step = true;       ///< refuse a time step above the stable bound
-  double max_relative_move = 0.05;   ///< instability: a particle moving this many radii in a step
+  double density = 2742.0;          ///< particle density, kg/m^3 (Table 2)
+  double time_step = 0.0;           ///< s; 0 = time_step_fraction * the computed stable bound
+  double time_step_fraction = 0.8;  ///< fraction of the stable bound used when time_step = 0
+  double skin = 0.0;                ///< Verlet skin, m; 0 = 0.2 * mean radius
+  bool check_time_step = true;      ///< refuse a time step above the stable bound
+  double max_relative_move = 0.05;  ///< instability: a particle moving this many radii in a step
 
   void validate() const {
     require_positive("density", density);
@@ -122,15 +123,15 @@ struct simulation {
   using model_type = M;
   laws<M> law;
   settings config;
-  double dt = 0;       ///< time step in use, s
-  double skin = 0;     ///< Verlet skin in use, m
+  double dt = 0;    ///< time step in use, s
+  double skin = 0;  ///< Verlet skin in use, m
   state<M> st;
   scratch<M> work;
 };
 
 /// @brief Input geometry: disks and the pairs to bond (usually every touching pair).
 struct specimen_input {
-  std::vector<double> x, y, r;                   ///< m
+  std::vector<double> x, y, r;  ///< m
   std::vector<std::pair<index_t, index_t>> bonds;
 };
 

@@ -4,12 +4,12 @@
 /// the platens' motion. The order is fixed and every sum runs in index order, so a run is
 /// reproducible bit for bit.
 
+#include "rockdem/damping/critical_viscous.hpp"
+#include "rockdem/sim/simulation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-
-#include "rockdem/damping/critical_viscous.hpp"
-#include "rockdem/sim/simulation.hpp"
 
 namespace rockdem {
 
@@ -247,7 +247,6 @@ void drop_broken_bonds(simulation<M>& sim) {
   }
 }
 
-
 /// @brief The contact pass: every candidate pair that overlaps gets the contact law (eq 16-17,
 /// 20-21, 24) and its dashpots (eq 22-23). The contact point sits on the overlap's midline, at
 /// la = ra - delta/2 from a and lb = rb - delta/2 from b, so la + lb = d (objective).
@@ -388,16 +387,17 @@ void step(simulation<M>& sim) {
   auto& st = sim.st;
   if (needs_rebuild(sim)) rebuild_neighbors(sim);
   compute_loads(sim);
-  const integrate::update_report rep = M::integrator::advance(
-      st.particles, sim.work.load, sim.dt, sim.law.damper.local_factor());
+  const integrate::update_report rep =
+      M::integrator::advance(st.particles, sim.work.load, sim.dt, sim.law.damper.local_factor());
   if (!rep.finite || rep.max_relative_move > sim.config.max_relative_move) {
     std::ostringstream msg;
     msg.precision(4);
     msg << "unstable run at step " << st.step << " (t = " << st.time << " s): particle "
         << rep.worst;
     if (rep.finite)
-      msg << " moved " << rep.max_relative_move << " radii in one step (limit max_relative_move = "
-          << sim.config.max_relative_move << ")";
+      msg << " moved " << rep.max_relative_move
+          << " radii in one step (limit max_relative_move = " << sim.config.max_relative_move
+          << ")";
     else
       msg << " has a non-finite position or velocity";
     msg << "; time step " << sim.dt

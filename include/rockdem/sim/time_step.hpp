@@ -7,28 +7,29 @@
 /// M^{-1/2} K M^{-1/2} over all translational and rotational degrees of freedom. It is found by
 /// power iteration on the tangent stiffness (bonds: k_n, k_s, k_theta along their Jacobians;
 /// contacts and platens: the Hertz tangent dP/d delta), which converges from below; the
-/// residual |K x - lambda x| is added to stay on the safe side, and Gershgorin's bound caps it. The damper then changes the bound:
+/// residual |K x - lambda x| is added to stay on the safe side, and Gershgorin's bound caps it. The
+/// damper then changes the bound:
 /// - semi-implicit viscous dashpots (the default): 2 / omega_max (the one-oscillator bound with
 ///   critical damping, 4.83 / omega, is higher still; the tests check the lattice at the bound);
 /// - explicit dashpots: (2 / omega)(sqrt(1 + zeta^2) - zeta) with zeta = c_max / (2 omega_max),
 ///   c_max the largest eigenvalue of M^{-1/2} C M^{-1/2} (a lower, safe estimate);
 /// - local or no damping: 2 / omega_max.
 
+#include "rockdem/sim/simulation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
-#include "rockdem/sim/simulation.hpp"
-
 namespace rockdem {
 
 /// @brief What the time-step analysis found.
 struct time_step_report {
-  double bound = 0;          ///< stable step, s
-  double omega_max = 0;      ///< rad/s, from power iteration
+  double bound = 0;             ///< stable step, s
+  double omega_max = 0;         ///< rad/s, from power iteration
   double omega_gershgorin = 0;  ///< rad/s, an upper bound on omega_max
-  double damping_max = 0;    ///< largest eigenvalue of M^{-1/2} C M^{-1/2}, 1/s (explicit only)
+  double damping_max = 0;       ///< largest eigenvalue of M^{-1/2} C M^{-1/2}, 1/s (explicit only)
   int iterations = 0;
 };
 
@@ -105,16 +106,16 @@ template <class M>
 void apply_normalized(const simulation<M>& sim, bool damping, const dof_vector& x, dof_vector& y,
                       const std::vector<double>& st, const std::vector<double>& sr) {
   y.assign(x.t.size());
-  for_each_term(sim, damping,
-                [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb,
-                    double k) {
-                  const double s = st[a] * ga.dot(x.t[a]) + sr[a] * gra * x.r[a] +
-                                   st[b] * gb.dot(x.t[b]) + sr[b] * grb * x.r[b];
-                  y.t[a] += (k * s * st[a]) * ga;
-                  y.r[a] += k * s * sr[a] * gra;
-                  y.t[b] += (k * s * st[b]) * gb;
-                  y.r[b] += k * s * sr[b] * grb;
-                });
+  for_each_term(
+      sim, damping,
+      [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb, double k) {
+        const double s = st[a] * ga.dot(x.t[a]) + sr[a] * gra * x.r[a] + st[b] * gb.dot(x.t[b]) +
+                         sr[b] * grb * x.r[b];
+        y.t[a] += (k * s * st[a]) * ga;
+        y.r[a] += k * s * sr[a] * gra;
+        y.t[b] += (k * s * st[b]) * gb;
+        y.r[b] += k * s * sr[b] * grb;
+      });
 }
 
 template <class M>
@@ -128,18 +129,18 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
   }
   // Gershgorin: each term adds |k g_i g_j| scaled into the rows it touches.
   std::vector<double> row(3 * n, 0.0);
-  for_each_term(sim, damping,
-                [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb,
-                    double k) {
-                  const double ea[3] = {st[a] * ga.x(), st[a] * ga.y(), sr[a] * gra};
-                  const double eb[3] = {st[b] * gb.x(), st[b] * gb.y(), sr[b] * grb};
-                  double sa = 0, sb = 0;
-                  for (int q = 0; q < 3; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
-                  for (int q = 0; q < 3; ++q) {
-                    row[3 * a + q] += k * std::abs(ea[q]) * (sa + sb);
-                    row[3 * b + q] += k * std::abs(eb[q]) * (sa + sb);
-                  }
-                });
+  for_each_term(
+      sim, damping,
+      [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb, double k) {
+        const double ea[3] = {st[a] * ga.x(), st[a] * ga.y(), sr[a] * gra};
+        const double eb[3] = {st[b] * gb.x(), st[b] * gb.y(), sr[b] * grb};
+        double sa = 0, sb = 0;
+        for (int q = 0; q < 3; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
+        for (int q = 0; q < 3; ++q) {
+          row[3 * a + q] += k * std::abs(ea[q]) * (sa + sb);
+          row[3 * b + q] += k * std::abs(eb[q]) * (sa + sb);
+        }
+      });
   gersh = row.empty() ? 0.0 : *std::max_element(row.begin(), row.end());
 
   dof_vector x, y;
