@@ -12,6 +12,7 @@
 #include <rockdem/io/options.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/brazilian.hpp>
+#include <rockdem/lab/paper_parameters.hpp>
 #include <rockdem/sim/model.hpp>
 
 #include <algorithm>
@@ -30,17 +31,10 @@ using namespace rockdem;
 namespace fs = std::filesystem;
 
 struct parameters {
-  std::int64_t particles = 2000;  // the paper's model: 9401
-  std::int64_t seed = 1;
+  lab::paper_parameters model;  // Table 2 (Case 1), particles, seed
   std::string out = "out/paper_brazilian";
   double diameter_mm = 96;  // section 4.2 (the laboratory disk: 50.9 mm)
-  // Table 2 (Case 1)
-  double youngs_GPa = 146, poisson = 0.2, tensile_MPa = 60, shear_MPa = 245;
-  double density = 2742, friction = 0.5;
-  double wall_youngs_GPa = 200, wall_poisson = 0.3, wall_friction = 0.3;
-  double damping_ratio = 1.0;
   // numerics and loading
-  double time_step_fraction = 0.8;
   double platen_velocity = 0.05;  // m/s: sigma_t within 1% of the value at 0.02 m/s (docs)
   std::int64_t interval = 1000;   // steps between progress reports
   std::int64_t record_every = 20;
@@ -52,22 +46,9 @@ io::options make_options(parameters& p) {
   io::options o("paper_brazilian",
                 "Brazilian test of Shimizu et al. (2010): a bonded disk split between two flat "
                 "platens; sigma_t = 2 F_peak / (pi D).");
-  o.integer("particles", p.particles, 50, 5'000'000,
-            "particle count (radii scaled on the disk area, r_max/r_min = 2; 9401 = the paper's)")
-      .integer("seed", p.seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed")
-      .text("out", p.out, "output directory")
+  p.model.add_to(o, false, true);
+  o.text("out", p.out, "output directory")
       .real("diameter_mm", p.diameter_mm, 0, 1e4, "disk diameter, mm (paper's model: 96)", true)
-      .real("particle_youngs_modulus_GPa", p.youngs_GPa, 0, 1e4, "E_p (Table 2)", true)
-      .real("particle_poissons_ratio", p.poisson, -0.999, 0.499, "nu_p (Table 2)")
-      .real("bond_tensile_strength_MPa", p.tensile_MPa, 0, 1e6, "sigma_c (Table 2)", true)
-      .real("bond_shear_strength_MPa", p.shear_MPa, 0, 1e6, "tau_c (Table 2)", true)
-      .real("density", p.density, 0, 1e6, "particle density, kg/m^3", true)
-      .real("particle_friction", p.friction, 0, 10, "friction between particles")
-      .real("wall_youngs_modulus_GPa", p.wall_youngs_GPa, 0, 1e5, "platen E_w", true)
-      .real("wall_poissons_ratio", p.wall_poisson, -0.999, 0.499, "platen nu_w")
-      .real("wall_friction", p.wall_friction, 0, 10, "friction on the platens")
-      .real("damping_ratio", p.damping_ratio, 0, 10, "fraction of critical damping (eq 6, 22)")
-      .real("time_step_fraction", p.time_step_fraction, 0, 1, "time step / stable bound", true)
       .real("platen_velocity", p.platen_velocity, 0, 100, "top platen speed, m/s", true)
       .integer("interval", p.interval, 1, 100'000'000, "steps between progress reports")
       .integer("record_every", p.record_every, 1, 100'000'000, "steps between curve points")
@@ -134,8 +115,8 @@ int run(parameters& p) {
 
   lab::disk_options so;
   so.diameter = p.diameter_mm * 1e-3;
-  so.particles = static_cast<std::size_t>(p.particles);
-  so.seed = static_cast<std::uint64_t>(p.seed);
+  so.particles = static_cast<std::size_t>(p.model.particles);
+  so.seed = static_cast<std::uint64_t>(p.model.seed);
   const double D = so.diameter;
   const lab::packed_specimen pk = lab::pack_disk(so);
   std::fprintf(stderr,
@@ -144,22 +125,9 @@ int run(parameters& p) {
                pk.stats.particles, pk.stats.bonds, pk.seconds, 1e3 * pk.r_min, 1e3 * pk.r_max,
                pk.stats.porosity, pk.stats.mean_coordination);
 
-  laws<M> law;
-  law.bond.youngs_modulus = p.youngs_GPa * 1e9;
-  law.bond.poissons_ratio = p.poisson;
-  law.bond.tensile_strength = p.tensile_MPa * 1e6;
-  law.bond.shear_strength = p.shear_MPa * 1e6;
-  law.contact.youngs_modulus = p.youngs_GPa * 1e9;
-  law.contact.poissons_ratio = p.poisson;
-  law.contact.friction = p.friction;
-  law.damper.ratio = p.damping_ratio;
-  settings cfg;
-  cfg.density = p.density;
-  cfg.time_step_fraction = p.time_step_fraction;
-  boundary::platen steel;
-  steel.youngs_modulus = p.wall_youngs_GPa * 1e9;
-  steel.poissons_ratio = p.wall_poisson;
-  steel.friction = p.wall_friction;
+  const laws<M> law = p.model.make_laws();
+  const settings cfg = p.model.make_settings();
+  const boundary::platen steel = p.model.make_platen();
 
   auto test = lab::make_brazilian_test<M>(pk.packing, D, law, cfg, steel,
                                           static_cast<std::uint64_t>(p.record_every));

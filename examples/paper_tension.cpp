@@ -11,6 +11,7 @@
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
 #include <rockdem/io/svg.hpp>
+#include <rockdem/lab/paper_parameters.hpp>
 #include <rockdem/lab/tension.hpp>
 #include <rockdem/sim/model.hpp>
 
@@ -30,17 +31,10 @@ using namespace rockdem;
 namespace fs = std::filesystem;
 
 struct parameters {
-  std::int64_t particles = 2000;  // the paper's model: 9457
-  std::int64_t seed = 1;
+  lab::paper_parameters model;  // Table 2 (Case 1), particles, seed
   std::string out = "out/paper_tension";
-  double width_mm = 51, height_mm = 143;  // the UCS specimen (Table 2)
-  double grip_depth_mm = 0;               // 0: 3 r_max
-  // Table 2 (Case 1)
-  double youngs_GPa = 146, poisson = 0.2, tensile_MPa = 60, shear_MPa = 245;
-  double density = 2742, friction = 0.5;
-  double damping_ratio = 1.0;
+  double grip_depth_mm = 0;  // 0: 3 r_max
   // numerics and loading
-  double time_step_fraction = 0.8;
   double grip_velocity = 0.02;   // m/s: top and bottom grip forces agree to 1% at the peak
   std::int64_t interval = 1000;  // steps between progress reports
   std::int64_t record_every = 20;
@@ -52,23 +46,11 @@ io::options make_options(parameters& p) {
   io::options o("paper_tension",
                 "Uniaxial tension test of Shimizu et al. (2010): a bonded rectangle pulled apart "
                 "by rigid grips; the tensile strength is the peak pull on the top grip / width.");
-  o.integer("particles", p.particles, 50, 5'000'000,
-            "particle count (radii scaled, r_max/r_min = 2; 9457 = the paper's size)")
-      .integer("seed", p.seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed")
-      .text("out", p.out, "output directory")
-      .real("width_mm", p.width_mm, 0, 1e4, "specimen width, mm", true)
-      .real("height_mm", p.height_mm, 0, 1e4, "specimen height, mm", true)
+  p.model.add_to(o, true, false);
+  o.text("out", p.out, "output directory")
       .real("grip_depth_mm", p.grip_depth_mm, 0, 1e4,
             "particles with centre this close to the top / bottom edge form the grips, mm "
             "(0: 3 r_max)")
-      .real("particle_youngs_modulus_GPa", p.youngs_GPa, 0, 1e4, "E_p (Table 2)", true)
-      .real("particle_poissons_ratio", p.poisson, -0.999, 0.499, "nu_p (Table 2)")
-      .real("bond_tensile_strength_MPa", p.tensile_MPa, 0, 1e6, "sigma_c (Table 2)", true)
-      .real("bond_shear_strength_MPa", p.shear_MPa, 0, 1e6, "tau_c (Table 2)", true)
-      .real("density", p.density, 0, 1e6, "particle density, kg/m^3", true)
-      .real("particle_friction", p.friction, 0, 10, "friction between particles")
-      .real("damping_ratio", p.damping_ratio, 0, 10, "fraction of critical damping (eq 6, 22)")
-      .real("time_step_fraction", p.time_step_fraction, 0, 1, "time step / stable bound", true)
       .real("grip_velocity", p.grip_velocity, 0, 100, "top grip speed, m/s", true)
       .integer("interval", p.interval, 1, 100'000'000, "steps between progress reports")
       .integer("record_every", p.record_every, 1, 100'000'000, "steps between curve points")
@@ -145,10 +127,10 @@ int run(parameters& p) {
     throw io_error("--out " + p.out + ": cannot create the directory (" + ec.message() + ")");
 
   lab::specimen_options so;
-  so.width = p.width_mm * 1e-3;
-  so.height = p.height_mm * 1e-3;
-  so.particles = static_cast<std::size_t>(p.particles);
-  so.seed = static_cast<std::uint64_t>(p.seed);
+  so.width = p.model.width_mm * 1e-3;
+  so.height = p.model.height_mm * 1e-3;
+  so.particles = static_cast<std::size_t>(p.model.particles);
+  so.seed = static_cast<std::uint64_t>(p.model.seed);
   const lab::packed_specimen pk = lab::pack_rectangle(so);
   std::fprintf(stderr,
                "packed %zu particles, %zu bonds in %.2f s (r %.3f-%.3f mm, porosity %.3f, "
@@ -156,18 +138,8 @@ int run(parameters& p) {
                pk.stats.particles, pk.stats.bonds, pk.seconds, 1e3 * pk.r_min, 1e3 * pk.r_max,
                pk.stats.porosity, pk.stats.mean_coordination);
 
-  laws<M> law;
-  law.bond.youngs_modulus = p.youngs_GPa * 1e9;
-  law.bond.poissons_ratio = p.poisson;
-  law.bond.tensile_strength = p.tensile_MPa * 1e6;
-  law.bond.shear_strength = p.shear_MPa * 1e6;
-  law.contact.youngs_modulus = p.youngs_GPa * 1e9;
-  law.contact.poissons_ratio = p.poisson;
-  law.contact.friction = p.friction;
-  law.damper.ratio = p.damping_ratio;
-  settings cfg;
-  cfg.density = p.density;
-  cfg.time_step_fraction = p.time_step_fraction;
+  const laws<M> law = p.model.make_laws();
+  const settings cfg = p.model.make_settings();
 
   auto test =
       lab::make_tension_test<M>(pk.packing, so.width, so.height, law, cfg, p.grip_depth_mm * 1e-3,

@@ -27,23 +27,27 @@ struct paper_parameters {
   double damping_ratio = 1.0;
   double time_step_fraction = 0.8;
 
-  /// @brief Register every parameter under its flag / config-key name.
-  void add_to(io::options& o) {
+  /// @brief Register the parameters under their flag / config-key names; `rectangle` adds the
+  /// specimen's width and height, `platens` the platen material (a test without platens or of
+  /// another shape leaves them out, so that no option does nothing).
+  void add_to(io::options& o, bool rectangle = true, bool platens = true) {
     o.integer("particles", particles, 50, 5'000'000,
-              "particle count (radii scaled, r_max/r_min = 2 kept; 9457 = the paper's size)")
-        .integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed")
-        .real("width_mm", width_mm, 0, 1e4, "specimen width, mm", true)
-        .real("height_mm", height_mm, 0, 1e4, "specimen height, mm", true)
-        .real("particle_youngs_modulus_GPa", youngs_GPa, 0, 1e4, "E_p (Table 2)", true)
+              "particle count (radii scaled, r_max/r_min = 2 kept; 9457 = the paper's UCS size)")
+        .integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed");
+    if (rectangle)
+      o.real("width_mm", width_mm, 0, 1e4, "specimen width, mm", true)
+          .real("height_mm", height_mm, 0, 1e4, "specimen height, mm", true);
+    o.real("particle_youngs_modulus_GPa", youngs_GPa, 0, 1e4, "E_p (Table 2)", true)
         .real("particle_poissons_ratio", poisson, -0.999, 0.499, "nu_p (Table 2)")
         .real("bond_tensile_strength_MPa", tensile_MPa, 0, 1e6, "sigma_c (Table 2)", true)
         .real("bond_shear_strength_MPa", shear_MPa, 0, 1e6, "tau_c (Table 2)", true)
         .real("density", density, 0, 1e6, "particle density, kg/m^3", true)
-        .real("particle_friction", friction, 0, 10, "friction between particles")
-        .real("wall_youngs_modulus_GPa", wall_youngs_GPa, 0, 1e5, "platen E_w", true)
-        .real("wall_poissons_ratio", wall_poisson, -0.999, 0.499, "platen nu_w")
-        .real("wall_friction", wall_friction, 0, 10, "friction on the platens")
-        .real("damping_ratio", damping_ratio, 0, 10, "fraction of critical damping (eq 6, 22)")
+        .real("particle_friction", friction, 0, 10, "friction between particles");
+    if (platens)
+      o.real("wall_youngs_modulus_GPa", wall_youngs_GPa, 0, 1e5, "platen E_w", true)
+          .real("wall_poissons_ratio", wall_poisson, -0.999, 0.499, "platen nu_w")
+          .real("wall_friction", wall_friction, 0, 10, "friction on the platens");
+    o.real("damping_ratio", damping_ratio, 0, 10, "fraction of critical damping (eq 6, 22)")
         .real("time_step_fraction", time_step_fraction, 0, 1, "time step / stable bound", true);
   }
 
