@@ -10,6 +10,7 @@
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
+#include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/brazilian.hpp>
 #include <rockdem/lab/paper_parameters.hpp>
@@ -107,11 +108,7 @@ std::string brazilian_csv(const std::vector<measure::curve_point>& curve, double
 }
 
 int run(parameters& p) {
-  const fs::path out(p.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out))
-    throw io_error("--out " + p.out + ": cannot create the directory (" + ec.message() + ")");
+  const fs::path out = io::make_output_directory(p.out);
 
   lab::disk_options so;
   so.diameter = p.diameter_mm * 1e-3;
@@ -229,15 +226,9 @@ int run(parameters& p) {
 
 int main(int argc, char** argv) {
   parameters p;
-  try {
+  return rockdem::io::guarded_main("paper_brazilian", [&] {
     io::options o = make_options(p);
     if (!o.parse(argc, argv, std::cout)) return 0;
     return run(p);
-  } catch (const parameter_error& e) {
-    std::fprintf(stderr, "paper_brazilian: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "\npaper_brazilian: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

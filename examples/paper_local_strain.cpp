@@ -8,6 +8,7 @@
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
+#include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
 
@@ -27,11 +28,7 @@ struct parameters {
 };
 
 int run(parameters& p, io::options& opts) {
-  const fs::path out(p.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out))
-    throw io_error("--out " + p.out + ": cannot create the directory (" + ec.message() + ")");
+  const fs::path out = io::make_output_directory(p.out);
   io::json_writer j;
   j.begin_object();
   int rc = 0;
@@ -82,7 +79,7 @@ int run(parameters& p, io::options& opts) {
 
 int main(int argc, char** argv) {
   parameters p;
-  try {
+  return rockdem::io::guarded_main("paper_local_strain", [&] {
     io::options o("paper_local_strain",
                   "Local axial strains in a 3 x 3 grid under axial and radial strain control "
                   "(Shimizu et al. 2010, section 5.3, Fig 13-14).");
@@ -91,11 +88,5 @@ int main(int argc, char** argv) {
     p.loading.add_to(o);
     if (!o.parse(argc, argv, std::cout)) return 0;
     return run(p, o);
-  } catch (const parameter_error& e) {
-    std::fprintf(stderr, "paper_local_strain: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "paper_local_strain: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

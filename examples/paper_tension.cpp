@@ -10,6 +10,7 @@
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
+#include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/paper_parameters.hpp>
 #include <rockdem/lab/tension.hpp>
@@ -120,11 +121,7 @@ double secant_modulus(const std::vector<lab::tension_point>& c) {
 }
 
 int run(parameters& p) {
-  const fs::path out(p.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out))
-    throw io_error("--out " + p.out + ": cannot create the directory (" + ec.message() + ")");
+  const fs::path out = io::make_output_directory(p.out);
 
   lab::specimen_options so;
   so.width = p.model.width_mm * 1e-3;
@@ -253,15 +250,9 @@ int run(parameters& p) {
 
 int main(int argc, char** argv) {
   parameters p;
-  try {
+  return rockdem::io::guarded_main("paper_tension", [&] {
     io::options o = make_options(p);
     if (!o.parse(argc, argv, std::cout)) return 0;
     return run(p);
-  } catch (const parameter_error& e) {
-    std::fprintf(stderr, "paper_tension: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "\npaper_tension: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

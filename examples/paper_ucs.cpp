@@ -8,6 +8,7 @@
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
+#include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/io/vtk.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
@@ -68,11 +69,7 @@ std::string snapshot_vtk(const sim_type& s) {
 }
 
 int run(parameters& p) {
-  const fs::path out(p.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out))
-    throw io_error("--out " + p.out + ": cannot create the directory (" + ec.message() + ")");
+  const fs::path out = io::make_output_directory(p.out);
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
@@ -163,15 +160,9 @@ int run(parameters& p) {
 
 int main(int argc, char** argv) {
   parameters p;
-  try {
+  return rockdem::io::guarded_main("paper_ucs", [&] {
     io::options o = make_options(p);
     if (!o.parse(argc, argv, std::cout)) return 0;
     return run(p);
-  } catch (const parameter_error& e) {
-    std::fprintf(stderr, "paper_ucs: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "\npaper_ucs: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -232,10 +232,14 @@ public:
         throw parameter_error("unexpected argument '" + std::string(a) + "' (see --help)");
       std::string name(a.substr(2));
       std::string value;
-      if (const auto eq = name.find('='); eq != std::string::npos) {
+      const auto eq = name.find('=');
+      if (eq != std::string::npos) {
         value = name.substr(eq + 1);
         name = name.substr(0, eq);
-      } else {
+      }
+      if (name != "config" && !find(name))
+        throw parameter_error("unknown option --" + name + " (see --help)");
+      if (eq == std::string::npos) {
         if (k + 1 >= argc) throw parameter_error("--" + name + ": missing value");
         value = argv[++k];
       }
@@ -243,7 +247,6 @@ public:
         config = value;
         continue;
       }
-      if (!find(name)) throw parameter_error("unknown option --" + name + " (see --help)");
       flags.emplace_back(std::move(name), std::move(value));
     }
     if (!config.empty()) load_config(config);
