@@ -6,7 +6,8 @@
 /// The undamped leapfrog is stable for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of
 /// M^{-1/2} K M^{-1/2} over all translational and rotational degrees of freedom. It is found by
 /// power iteration on the tangent stiffness (bonds: k_n, k_s, k_theta along their Jacobians;
-/// contacts and platens: the Hertz tangent dP/d delta), which converges from below; the
+/// contacts and platens: the Hertz tangent dP/d delta, at least at an overlap of 1e-3 radii),
+/// which converges from below; the
 /// residual |K x - lambda x| is added to stay on the safe side, and Gershgorin's bound caps it. The
 /// damper then changes the bound:
 /// - semi-implicit viscous dashpots (the default): 2 / omega_max (the one-oscillator bound with
@@ -77,10 +78,14 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
   }
   if constexpr (M::has_contacts) {
     const auto& law = sim.law.contact;
+    // Contacts stiffen as they load (the Hertz tangent grows with the force), so each candidate
+    // contact counts at least at a reference overlap of 1e-3 of its mean radius: a loose granular
+    // scene would otherwise get the step of its unloaded contacts and blow up once compressed.
     for (const auto& c : st.contacts) {
       const vec2 dx = p.x[c.b] - p.x[c.a];
-      const double d = dx.norm(), delta = p.r[c.a] + p.r[c.b] - d;
-      if (!(delta > 0)) continue;
+      const double d = dx.norm();
+      const double ref = 0.5e-3 * (p.r[c.a] + p.r[c.b]);
+      const double delta = std::max(p.r[c.a] + p.r[c.b] - d, ref);
       const vec2 n = dx / d, t = perp(n);
       double k = law.tangent_stiffness(c.s, delta);
       if (damping) k = sim.law.damper.coefficient(mij(c.a, c.b), k);
@@ -90,8 +95,7 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
     }
     for (const auto& c : st.wall_contacts) {
       const auto& wall = st.walls[c.wall];
-      const double delta = p.r[c.p] - wall.distance(p.x[c.p]);
-      if (!(delta > 0)) continue;
+      const double delta = std::max(p.r[c.p] - wall.distance(p.x[c.p]), 1e-3 * p.r[c.p]);
       double k = law.wall_tangent_stiffness(c.s, delta);
       if (damping) k = sim.law.damper.coefficient(2.0 * p.mass(c.p), k);
       const vec2 n = wall.normal, t = perp(n);
