@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
                   "(Shimizu et al. 2010, section 5.3, Fig 13-14).");
     o.text("out", p.out, "output directory");
     p.model.add_to(o);
-    p.loading.add_to(o);
+    p.loading.add_to(o, false);
     if (!o.parse(argc, argv, std::cout)) return 0;
     return run(p, o);
   });

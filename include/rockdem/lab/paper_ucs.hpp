@@ -32,11 +32,13 @@ struct loading_options {
   double stop_fraction = 0.5;       ///< stop once the stress is below this x peak
   double max_axial_strain = 0.02;
 
-  void add_to(io::options& o) {
-    o.choice("control", control, {"axial", "radial", "servo", "okubo", "ae"},
-             "loading control: axial strain; radial strain with rollback (paper); PI servo on "
-             "radial strain; servo on Okubo's strain - alpha stress/E; servo on AE energy")
-        .real("platen_velocity", platen_velocity, 0, 100, "axial control platen speed, m/s", true)
+  /// @brief Register the options; `with_control` false for a program that runs several controls.
+  void add_to(io::options& o, bool with_control = true) {
+    if (with_control)
+      o.choice("control", control, {"axial", "radial", "servo", "okubo", "ae"},
+               "loading control: axial strain; radial strain with rollback (paper); PI servo on "
+               "radial strain; servo on Okubo's strain - alpha stress/E; servo on AE energy");
+    o.real("platen_velocity", platen_velocity, 0, 100, "axial control platen speed, m/s", true)
         .real("radial_strain_rate", radial_strain_rate, 0, 1e3, "target radial strain rate, 1/s",
               true)
         .integer("interval", interval, 1, 100'000'000, "steps between platen-rate revisions")
