@@ -3,12 +3,12 @@
 /// @brief What every example program does the same way: its output directory, and the mapping
 /// of errors to one-line messages and exit codes (2: bad input; 1: a run or file failed).
 
+#include "rockdem/core/error.hpp"
+
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <string>
-
-#include "rockdem/core/error.hpp"
 
 namespace rockdem::io {
 
