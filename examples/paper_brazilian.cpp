@@ -14,6 +14,7 @@
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/brazilian.hpp>
 #include <rockdem/lab/paper_parameters.hpp>
+#include <rockdem/lab/summary.hpp>
 #include <rockdem/sim/model.hpp>
 
 #include <algorithm>
@@ -164,19 +165,7 @@ int run(parameters& p) {
   j.key("peak_axial_strain").value(curve[ip].axial_strain);
   j.key("peak_step").value(static_cast<double>(curve[ip].step));
   j.key("diameter_m").value(D);
-  j.key("particles").value(static_cast<double>(pk.stats.particles));
-  j.key("bonds").value(static_cast<double>(pk.stats.bonds));
-  j.key("porosity").value(pk.stats.porosity);
-  j.key("mean_coordination").value(pk.stats.mean_coordination);
-  j.key("packing_time_s").value(pk.seconds);
-  j.key("r_min_m").value(pk.r_min);
-  j.key("r_max_m").value(pk.r_max);
-  j.key("time_step_s").value(test.sim.dt);
-  j.key("steps").value(static_cast<double>(test.sim.st.step));
-  j.key("wall_time_s").value(wall);
-  j.key("ns_per_particle_step")
-      .value(wall * 1e9 / static_cast<double>(std::max<std::uint64_t>(1, test.sim.st.step)) /
-             static_cast<double>(pk.stats.particles));
+  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, wall);
   j.key("stop_reason").value(std::string(lab::to_string(why)));
   j.key("tensile_cracks").value(static_cast<double>(log.tensile));
   j.key("shear_cracks").value(static_cast<double>(log.shear));

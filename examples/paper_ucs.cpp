@@ -12,6 +12,7 @@
 #include <rockdem/io/svg.hpp>
 #include <rockdem/io/vtk.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
+#include <rockdem/lab/summary.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -102,21 +103,7 @@ int run(parameters& p) {
   if (!res.elastic) j.key("elastic_constants_error").value(res.elastic_error);
   j.key("behaviour").value(measure::to_string(res.behaviour));
   j.key("control").value(p.loading.control);
-  j.key("particles").value(pk.stats.particles);
-  j.key("bonds").value(pk.stats.bonds);
-  j.key("porosity").value(pk.stats.porosity);
-  j.key("mean_coordination").value(pk.stats.mean_coordination);
-  j.key("packing_time_s").value(pk.seconds);
-  j.key("r_min_m").value(pk.r_min);
-  j.key("r_max_m").value(pk.r_max);
-  j.key("time_step_s").value(test.sim.dt);
-  j.key("steps").value(test.sim.st.step);
-  j.key("wall_time_s").value(o.wall_seconds);
-  j.key("ns_per_particle_step")
-      .value(
-          o.wall_seconds * 1e9 /
-          static_cast<double>(std::max<std::uint64_t>(1, test.sim.st.step + test.rig.rerun_steps)) /
-          static_cast<double>(pk.stats.particles));
+  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, o.wall_seconds, test.rig.rerun_steps);
   j.key("stop_reason").value(o.control_failure.empty() ? lab::to_string(o.why) : "control_failure");
   if (!o.control_failure.empty()) j.key("control_failure").value(o.control_failure);
   j.key("control_intervals").value(test.rig.intervals);
