@@ -1,7 +1,7 @@
 # rockdem: header-only C++20 bonded-particle DEM of rock.
 #
 # The library is one INTERFACE target, rockdem::rockdem, whose only usage requirements are the
-# include path, C++20 and Eigen. Tests, examples and benchmarks are built only when rockdem is the
+# include path, C++20, Eigen and the threads library. Tests, examples and benchmarks are built only when rockdem is the
 # top-level project; their warning and sanitizer flags live on helper targets that only they link,
 # so nothing here changes a user's global flags.
 cmake_minimum_required(VERSION 3.21) # PROJECT_IS_TOP_LEVEL
@@ -24,6 +24,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED) # the step's worker threads (settings::threads)
 
 # --- the library ----------------------------------------------------------------------------------
 add_library(rockdem INTERFACE)
@@ -32,7 +33,7 @@ target_include_directories(rockdem INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(rockdem INTERFACE cxx_std_20)
-target_link_libraries(rockdem INTERFACE Eigen3::Eigen)
+target_link_libraries(rockdem INTERFACE Eigen3::Eigen Threads::Threads)
 
 # --- install and package config -------------------------------------------------------------------
 set(ROCKDEM_INSTALL_CMAKEDIR "lib/cmake/rockdem")

@@ -1,7 +1,9 @@
 // Core engine benchmarks: one full step of the paper-size bonded specimen (Hertz contacts,
-// platens, critical damping), the bond step alone (bonds, damping, integration: the same work
-// as ../shared/tools/lean-bond-loop.cpp), the bond kernel and contact detection.
-// items_per_second = particle-steps per second.
+// platens, critical damping), intact and after failure; the bond step alone (bonds, dashpots,
+// integration: with explicit dashpots, the same work as ../shared/tools/lean-bond-loop.cpp;
+// with the default semi-implicit ones, which allow a 9x longer step); the bond kernel and
+// contact detection. Each at 1 and 2 threads (real time). items_per_second = particle-steps per
+// second.
 
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
@@ -18,10 +20,26 @@ const specimen::packing& paper_packing() {
 }
 
 template <class M>
-lab::compression_test<M> paper_test() {
-  auto t =
-      lab::make_compression_test<M>(paper_packing(), 0.051, 0.143, {}, settings{}, {}, 1u << 30);
+lab::compression_test<M> paper_test(unsigned threads, laws<M> law = {}) {
+  settings cfg;
+  cfg.threads = threads;
+  auto t = lab::make_compression_test<M>(paper_packing(), 0.051, 0.143, law, cfg, {}, 1u << 30);
   t.rig.set_platen_velocity(t.sim, 0.1);
+  return t;
+}
+
+// The paper's specimen after failure: bonds weakened 30x and the platen driven at 2 m/s for
+// 3,000 steps, which breaks about half the bonds and leaves thousands of sliding contacts.
+const lab::compression_test<paper_model>& failed_specimen() {
+  static const lab::compression_test<paper_model> t = [] {
+    laws<paper_model> law;
+    law.bond.tensile_strength /= 30;
+    law.bond.shear_strength /= 30;
+    auto f = paper_test<paper_model>(2, law);
+    f.rig.set_platen_velocity(f.sim, 2.0);
+    run(f.sim, 3000);
+    return f;
+  }();
   return t;
 }
 
@@ -33,32 +51,65 @@ void counters(benchmark::State& state, const simulation<M>& s) {
   state.counters["bonds"] = static_cast<double>(s.st.bonds.size());
   if constexpr (M::has_contacts)
     state.counters["contacts"] = static_cast<double>(s.st.contacts.size());
-  state.counters["threads"] = 1;
+  state.counters["threads"] = s.config.threads;
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(n * static_cast<double>(state.iterations()) * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["dt_s"] = s.dt;
 }
+
+unsigned threads_of(const benchmark::State& state) { return static_cast<unsigned>(state.range(0)); }
 
 // The paper's model, intact specimen, platen moving at 0.1 m/s.
 void PaperSpecimenFullStep(benchmark::State& state) {
-  auto t = paper_test<paper_model>();
+  auto t = paper_test<paper_model>(threads_of(state));
   for (auto _ : state) step(t.sim);
   counters(state, t.sim);
 }
-BENCHMARK(PaperSpecimenFullStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(PaperSpecimenFullStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
-// Bonds with critical damping and leapfrog only (no contacts, no platens).
+// The same after failure (see failed_specimen).
+void PaperSpecimenFullStepFailed(benchmark::State& state) {
+  auto sim = failed_specimen().sim;
+  sim.config.threads = threads_of(state);
+  state.counters["broken"] = static_cast<double>(sim.st.broken);
+  for (auto _ : state) step(sim);
+  counters(state, sim);
+}
+BENCHMARK(PaperSpecimenFullStepFailed)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+// Bonds, explicit critical dashpots and leapfrog only: the lean loop's work (no contacts, no
+// platens; the crack check stays, the log does not).
 void PaperSpecimenBondStep(benchmark::State& state) {
-  using M = model<bond::timoshenko_beam, contact::none>;
-  auto t = paper_test<M>();
+  using M = model<bond::timoshenko_beam, contact::none,
+                  damping::critical_viscous<damping::explicit_forward>, integrate::leapfrog,
+                  observe::no_crack_log>;
+  auto t = paper_test<M>(threads_of(state));
   for (auto _ : state) step(t.sim);
   counters(state, t.sim);
 }
-BENCHMARK(PaperSpecimenBondStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(PaperSpecimenBondStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The same with the paper model's semi-implicit dashpots (stable at a 9x longer step).
+void PaperSpecimenBondStepSemiImplicit(benchmark::State& state) {
+  using M = model<bond::timoshenko_beam, contact::none>;
+  auto t = paper_test<M>(threads_of(state));
+  for (auto _ : state) step(t.sim);
+  counters(state, t.sim);
+}
+BENCHMARK(PaperSpecimenBondStepSemiImplicit)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 // The bond kernel alone (forces and dashpots, no integration).
 void BondKernel(benchmark::State& state) {
-  auto t = paper_test<paper_model>();
+  auto t = paper_test<paper_model>(threads_of(state));
   for (auto _ : state) {
     t.sim.work.load.reset(t.sim.st.particles.size());
     bond_pass(t.sim);
@@ -66,11 +117,11 @@ void BondKernel(benchmark::State& state) {
   }
   counters(state, t.sim);
 }
-BENCHMARK(BondKernel)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BondKernel)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
-// Contact detection: a full cell-list rebuild with history merge.
+// Contact detection: a full cell-list rebuild with history merge (serial).
 void ContactDetection(benchmark::State& state) {
-  auto t = paper_test<paper_model>();
+  auto t = paper_test<paper_model>(1);
   for (auto _ : state) rebuild_neighbors(t.sim);
   counters(state, t.sim);
 }

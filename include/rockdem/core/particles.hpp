@@ -4,6 +4,7 @@
 
 #include "rockdem/core/types.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -61,6 +62,18 @@ struct loads {
     f.assign(n, vec2::Zero());
     if constexpr (Rotational) torque.assign(n, 0.0);
     if constexpr (Implicit) block.assign(n, damping_block{});
+  }
+  /// @brief Size for n particles without clearing (the step clears chunk by chunk).
+  void resize(std::size_t n) {
+    f.resize(n);
+    if constexpr (Rotational) torque.resize(n);
+    if constexpr (Implicit) block.resize(n);
+  }
+  /// @brief Clear the loads of particles [begin, end).
+  void zero(std::size_t begin, std::size_t end) {
+    std::fill(f.begin() + begin, f.begin() + end, vec2::Zero());
+    if constexpr (Rotational) std::fill(torque.begin() + begin, torque.begin() + end, 0.0);
+    if constexpr (Implicit) std::fill(block.begin() + begin, block.begin() + end, damping_block{});
   }
 
   /// @brief Apply a generalized force s * (g_t, g_r) to particle i.

@@ -36,9 +36,16 @@ struct leapfrog {
   template <bool Rot, bool Implicit>
   static update_report advance(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
                                double local_alpha) {
+    return advance(p, l, dt, local_alpha, 0, p.size());
+  }
+
+  /// @brief The update of particles [first, last) only (the step runs ranges in parallel).
+  template <bool Rot, bool Implicit>
+  static update_report advance(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
+                               double local_alpha, std::size_t first, std::size_t last) {
     update_report rep;
-    const std::size_t n = p.size();
-    for (std::size_t i = 0; i < n; ++i) {
+    rep.worst = first;
+    for (std::size_t i = first; i < last; ++i) {
       vec2 f = l.f[i];
       double tq = 0;
       if constexpr (Rot) tq = l.torque[i];

@@ -4,11 +4,13 @@
 /// scratch (rebuilt every step). Stepping, time-step selection and measurement are free functions
 /// in other headers; nothing here does I/O.
 
+#include "rockdem/bond/crack.hpp"
 #include "rockdem/boundary/platen.hpp"
 #include "rockdem/core/error.hpp"
 #include "rockdem/core/particles.hpp"
 #include "rockdem/neighbor/pairs.hpp"
 #include "rockdem/sim/model.hpp"
+#include "rockdem/sim/parallel.hpp"
 
 #include <cstdint>
 #include <type_traits>
@@ -89,6 +91,12 @@ struct scratch {
   neighbor::pair_list broken;                             ///< bonds broken in this step
   std::vector<std::pair<std::size_t, vec2>> wall_spring;  ///< (wall contact, spring force)
   std::vector<double> wall_cn, wall_cs, wall_lever;
+  // Threads and the chunk plan (sim/parallel.hpp).
+  parallel::pool_handle pool;
+  std::vector<std::size_t> bond_at, contact_at;  ///< first bond / contact of each chunk
+  std::vector<std::vector<bond::crack>> chunk_cracks;
+  std::vector<std::vector<std::size_t>> deferred_bonds, deferred_contacts;
+  std::uint64_t checked_step = ~std::uint64_t{0};  ///< step whose list order was last verified
 };
 
 /// @brief The laws of a scene, as values.
@@ -107,6 +115,9 @@ struct settings {
   double skin = 0.0;                ///< Verlet skin, m; 0 = 0.2 * mean radius
   bool check_time_step = true;      ///< refuse a time step above the stable bound
   double max_relative_move = 0.05;  ///< instability: a particle moving this many radii in a step
+  /// Worker threads of the step (1 = the calling thread only). Results do not depend on it: the
+  /// same run with any thread count is bit-identical.
+  unsigned threads = 1;
 
   void validate() const {
     require_positive("density", density);
@@ -114,6 +125,7 @@ struct settings {
     require_open("time_step_fraction", time_step_fraction, 0.0, 1.0 + 1e-12);
     require_non_negative("skin", skin);
     require_open("max_relative_move", max_relative_move, 0.0, 1.0 + 1e-12);
+    require_closed("threads", threads, 1, 256);
   }
 };
 

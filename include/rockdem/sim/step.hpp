@@ -8,6 +8,7 @@
 #include "rockdem/sim/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -122,10 +123,17 @@ bool needs_rebuild(const simulation<M>& sim) {
   }
 }
 
-/// @brief The bond pass: eq 1-3 for every intact bond, breakage (section 2.2) in the step where
-/// the strength is reached, the bond's loads and dashpots (eq 6-8).
+namespace detail {
+
+/// @brief The bond kernel on bonds [first, last): eq 1-3 for every intact bond, breakage
+/// (section 2.2) in the step where the strength is reached, the bond's loads and dashpots
+/// (eq 6-8). A bond whose a is outside [lo, hi) or whose b is outside [lo, limit) is not
+/// computed but appended to `deferred` (it would write outside this chunk's colour). Cracks go to
+/// `cracks` in bond order; a broken bond is marked b = a.
 template <class M>
-void bond_pass(simulation<M>& sim) {
+void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
+                std::size_t hi, std::size_t limit, std::vector<bond::crack>& cracks,
+                std::vector<std::size_t>& deferred) {
   if constexpr (M::has_bonds) {
     auto& st = sim.st;
     auto& p = st.particles;
@@ -150,9 +158,14 @@ void bond_pass(simulation<M>& sim) {
     }
     vec2* __restrict f = w.load.f.data();
     damping_block* __restrict blk = implicit ? w.load.block.data() : nullptr;
-    bool any_broken = false;
-    for (auto& bd : st.bonds) {
+    bond_record<M>* __restrict bonds = st.bonds.data();
+    for (std::size_t q = first; q < last; ++q) {
+      auto& bd = bonds[q];
       const index_t a = bd.a, b = bd.b;
+      if (a < lo || a >= hi || b < lo || b >= limit) [[unlikely]] {
+        deferred.push_back(q);
+        continue;
+      }
       const vec2 dx = x[b] - x[a];
       const double d = dx.norm();
       const vec2 n = dx * (1.0 / d);
@@ -170,10 +183,8 @@ void bond_pass(simulation<M>& sim) {
         c->position = x[a] + h * n;
         c->a = a;
         c->b = b;
-        st.log.record(*c);
-        w.broken.emplace_back(a, b);
+        cracks.push_back(*c);
         bd.b = bd.a;  // mark: a bond with a == b is dropped after the pass
-        any_broken = true;
         continue;
       }
       // Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
@@ -221,9 +232,10 @@ void bond_pass(simulation<M>& sim) {
         tq[b] += Tb;
       }
     }
-    if (any_broken) drop_broken_bonds(sim);
   }
 }
+
+}  // namespace detail
 
 /// @brief Remove the bonds marked broken (a == b) keeping the order of the others; their pairs
 /// become contact candidates at once (they touch), with fresh history.
@@ -247,19 +259,29 @@ void drop_broken_bonds(simulation<M>& sim) {
   }
 }
 
+namespace detail {
+
 /// @brief The contact pass: every candidate pair that overlaps gets the contact law (eq 16-17,
 /// 20-21, 24) and its dashpots (eq 22-23). The contact point sits on the overlap's midline, at
 /// la = ra - delta/2 from a and lb = rb - delta/2 from b, so la + lb = d (objective).
+/// Pairs [first, last) of the contact list; a pair outside [lo, hi) x [lo, limit) is deferred
+/// as in bond_range.
 template <class M>
-void contact_pass(simulation<M>& sim) {
+void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
+                   std::size_t hi, std::size_t limit, std::vector<std::size_t>& deferred) {
   if constexpr (M::has_contacts) {
     auto& st = sim.st;
     auto& p = st.particles;
     auto& w = sim.work;
     const auto& law = sim.law.contact;
     const double dt = sim.dt;
-    for (auto& c : st.contacts) {
+    for (std::size_t q = first; q < last; ++q) {
+      auto& c = st.contacts[q];
       const index_t a = c.a, b = c.b;
+      if (a < lo || a >= hi || b < lo || b >= limit) [[unlikely]] {
+        deferred.push_back(q);
+        continue;
+      }
       const vec2 dx = p.x[b] - p.x[a];
       const double d2 = dx.squaredNorm();
       const double reach = p.r[a] + p.r[b];
@@ -290,6 +312,8 @@ void contact_pass(simulation<M>& sim) {
     }
   }
 }
+
+}  // namespace detail
 
 /// @brief The wall pass: particles on the platens (eq 18-19 with the wall's modulus, the wall's
 /// friction). The contact point is on the wall surface, at r - delta from the centre. The
@@ -371,14 +395,165 @@ void wall_reactions(simulation<M>& sim) {
   }
 }
 
+namespace detail {
+
+/// @brief The bond and contact lists must be sorted by (a, b) with a < b for the chunk plan.
+/// make_simulation and the step keep them so; a state restored or loaded from elsewhere is
+/// checked (and sorted if needed) the first time it is stepped.
+template <class M>
+void ensure_pair_order(simulation<M>& sim) {
+  auto& st = sim.st;
+  if (sim.work.checked_step == st.step) return;
+  auto key_order = [](const auto& x, const auto& y) {
+    return neighbor::pair_key(x.a, x.b) < neighbor::pair_key(y.a, y.b);
+  };
+  if constexpr (M::has_bonds) {
+    for (auto& bd : st.bonds)
+      if (bd.a > bd.b) std::swap(bd.a, bd.b);
+    if (!std::is_sorted(st.bonds.begin(), st.bonds.end(), key_order))
+      std::stable_sort(st.bonds.begin(), st.bonds.end(), key_order);
+  }
+  if constexpr (M::has_contacts)
+    if (!std::is_sorted(st.contacts.begin(), st.contacts.end(), key_order))
+      std::stable_sort(st.contacts.begin(), st.contacts.end(), key_order);
+}
+
+/// @brief First element of each chunk in a list sorted by a.
+template <class List>
+void chunk_offsets(const List& list, const parallel::chunk_plan& plan,
+                   std::vector<std::size_t>& at) {
+  at.resize(plan.count + 1);
+  auto it = list.begin();
+  for (std::size_t c = 0; c < plan.count; ++c) {
+    const std::size_t lo = plan.begin(c);
+    it = std::partition_point(it, list.end(), [lo](const auto& r) { return r.a < lo; });
+    at[c] = static_cast<std::size_t>(it - list.begin());
+  }
+  at[plan.count] = list.size();
+}
+
+/// @brief The bond and/or contact passes over the chunk plan (sim/parallel.hpp): colour by
+/// colour, the chunks of a colour in parallel, then the deferred pairs in list order, then the
+/// cracks logged in chunk order and the broken bonds dropped. With `Zero` the loads are cleared
+/// first (by the first colour's chunks, each clearing the range it may write).
+template <bool Bonds, bool Contacts, bool Zero, class M>
+void pair_passes(simulation<M>& sim) {
+  auto& st = sim.st;
+  auto& w = sim.work;
+  const std::size_t n = st.particles.size();
+  ensure_pair_order(sim);
+  const parallel::chunk_plan plan = parallel::plan_chunks(n);
+  constexpr bool do_bonds = Bonds && M::has_bonds;
+  constexpr bool do_contacts = Contacts && M::has_contacts;
+  if constexpr (do_bonds) chunk_offsets(st.bonds, plan, w.bond_at);
+  if constexpr (do_contacts) chunk_offsets(st.contacts, plan, w.contact_at);
+  w.chunk_cracks.resize(plan.count);
+  w.deferred_bonds.resize(plan.count);
+  w.deferred_contacts.resize(plan.count);
+  parallel::thread_pool& pool = w.pool.get(sim.config.threads);
+  for (std::size_t color = 0; color < plan.colors; ++color) {
+    auto chunk = [&](std::size_t c) {
+      const std::size_t lo = plan.begin(c), hi = plan.end(c), limit = plan.limit(c);
+      if constexpr (Zero)
+        if (color == 0) w.load.zero(lo, limit);
+      if constexpr (do_bonds)
+        bond_range(sim, w.bond_at[c], w.bond_at[c + 1], lo, hi, limit, w.chunk_cracks[c],
+                   w.deferred_bonds[c]);
+      if constexpr (do_contacts)
+        contact_range(sim, w.contact_at[c], w.contact_at[c + 1], lo, hi, limit,
+                      w.deferred_contacts[c]);
+    };
+    auto weight = [&](std::size_t c) {
+      std::size_t k = 0;
+      if constexpr (do_bonds) k += w.bond_at[c + 1] - w.bond_at[c];
+      if constexpr (do_contacts) k += w.contact_at[c + 1] - w.contact_at[c];
+      return k;
+    };
+    parallel::for_each_chunk(pool, plan, color, chunk, weight);
+  }
+  // Deferred pairs, serially in list order; cracks in chunk order.
+  std::vector<std::size_t> none;
+  bool broke = false;
+  for (std::size_t c = 0; c < plan.count; ++c) {
+    if constexpr (do_bonds) {
+      for (const std::size_t q : w.deferred_bonds[c])
+        bond_range(sim, q, q + 1, 0, n, n, w.chunk_cracks[c], none);
+      w.deferred_bonds[c].clear();
+      for (const auto& crk : w.chunk_cracks[c]) {
+        st.log.record(crk);
+        w.broken.emplace_back(crk.a, crk.b);
+        broke = true;
+      }
+      w.chunk_cracks[c].clear();
+    }
+    if constexpr (do_contacts) {
+      for (const std::size_t q : w.deferred_contacts[c])
+        contact_range(sim, q, q + 1, 0, n, n, none);
+      w.deferred_contacts[c].clear();
+    }
+  }
+  if (broke) drop_broken_bonds(sim);
+  w.checked_step = st.step;
+}
+
+}  // namespace detail
+
+/// @brief The bond pass: adds every intact bond's loads (detail::bond_range) to the current
+/// loads; bonds that reach their strength break, are logged and dropped.
+template <class M>
+void bond_pass(simulation<M>& sim) {
+  detail::pair_passes<true, false, false>(sim);
+}
+
+/// @brief The contact pass: adds the loads of every touching candidate pair (contact_range).
+template <class M>
+void contact_pass(simulation<M>& sim) {
+  detail::pair_passes<false, true, false>(sim);
+}
+
 /// @brief All loads of this step, from the current positions and velocities.
 template <class M>
 void compute_loads(simulation<M>& sim) {
-  sim.work.load.reset(sim.st.particles.size());
-  bond_pass(sim);
-  contact_pass(sim);
+  sim.work.load.resize(sim.st.particles.size());
+  detail::pair_passes<true, true, true>(sim);
   wall_pass(sim);
 }
+
+namespace detail {
+
+template <class I, class P, class L>
+concept range_integrator = requires(P& p, L& l) {
+  {I::advance(p, l, 0.0, 0.0, std::size_t{}, std::size_t{})};
+};
+
+/// @brief The integrator over all particles, in parallel where it updates particle ranges; the
+/// reports are merged in index order so the diagnosis is the same for any thread count.
+template <class M>
+integrate::update_report advance_all(simulation<M>& sim) {
+  auto& p = sim.st.particles;
+  auto& l = sim.work.load;
+  using I = typename M::integrator;
+  const double alpha = sim.law.damper.local_factor();
+  if constexpr (range_integrator<I, decltype(p), decltype(l)>) {
+    parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
+    std::array<integrate::update_report, 257> part{};
+    const unsigned T = pool.size();
+    parallel::for_each_range(pool, p.size(), [&](unsigned t, std::size_t b, std::size_t e) {
+      part[t] = I::advance(p, l, sim.dt, alpha, b, e);
+    });
+    integrate::update_report rep = part[0];
+    for (unsigned t = 1; t < T; ++t) {
+      const auto& q = part[t];
+      if (!rep.finite) break;
+      if (!q.finite || q.max_relative_move > rep.max_relative_move) rep = q;
+    }
+    return rep;
+  } else {
+    return I::advance(p, l, sim.dt, alpha);
+  }
+}
+
+}  // namespace detail
 
 /// @brief Advance the simulation by one step. Throws instability_error if a particle moves more
 /// than `max_relative_move` radii in one step or its state is not finite.
@@ -387,8 +562,7 @@ void step(simulation<M>& sim) {
   auto& st = sim.st;
   if (needs_rebuild(sim)) rebuild_neighbors(sim);
   compute_loads(sim);
-  const integrate::update_report rep =
-      M::integrator::advance(st.particles, sim.work.load, sim.dt, sim.law.damper.local_factor());
+  const integrate::update_report rep = detail::advance_all(sim);
   if (!rep.finite || rep.max_relative_move > sim.config.max_relative_move) {
     std::ostringstream msg;
     msg.precision(4);

@@ -1,0 +1,216 @@
+#pragma once
+/// @file
+/// @brief Threads for the step, and the chunk plan that makes a run independent of their number.
+///
+/// The particles are cut into chunks of consecutive indices; the size of a chunk depends on the
+/// particle count only. A bond or contact (a, b), a < b, belongs to the chunk of a. Its loads go
+/// to a and b; b lies at most `reach` chunks after a's (a particle's bonded and touching
+/// neighbours have nearby indices in a packing built row by row). The chunks are coloured
+/// c mod `colors` with colors = reach + 1: chunks of one colour write disjoint particle ranges,
+/// so they run in parallel without locks, and every particle receives its terms in one fixed
+/// order (colour by colour, each chunk in list order) whatever the thread count. Pairs that reach
+/// farther are deferred to a serial pass after the colours. Results are therefore bit-identical
+/// with 1, 2 or 16 threads.
+
+#include "rockdem/core/types.hpp"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <thread>
+#include <vector>
+
+namespace rockdem::parallel {
+
+/// @brief How the particles are cut: chunks of `size` particles, `count` of them, coloured
+/// c mod `colors`.
+struct chunk_plan {
+  static constexpr std::size_t colors = 4;  ///< a pair may reach 3 chunks ahead in its colour
+  std::size_t size = 1;
+  std::size_t count = 0;
+  std::size_t n = 0;
+
+  std::size_t begin(std::size_t c) const { return std::min(n, c * size); }
+  std::size_t end(std::size_t c) const { return std::min(n, (c + 1) * size); }
+  /// @brief The first particle a pair of chunk c may no longer touch in c's colour.
+  std::size_t limit(std::size_t c) const { return std::min(n, (c + colors) * size); }
+};
+
+/// @brief The plan for n particles: at least 256 per chunk and at most 64 chunks, so a chunk
+/// is much wider than a row of a paper-size packing and there are enough chunks per colour for
+/// two to eight threads.
+inline chunk_plan plan_chunks(std::size_t n) {
+  chunk_plan p;
+  p.n = n;
+  p.size = std::max<std::size_t>(256, (n + 63) / 64);
+  p.count = (n + p.size - 1) / p.size;
+  return p;
+}
+
+/// @brief A fixed team of threads: `run(job)` calls job(t) for t in [0, size()), t = 0 on the
+/// calling thread, and returns when all have finished. An exception thrown by a job is rethrown
+/// by `run` (the one of the lowest t). Workers spin briefly, then sleep on a futex.
+class thread_pool {
+public:
+  explicit thread_pool(unsigned threads) : n_(std::max(1u, threads)), errors_(n_) {
+    workers_.reserve(n_ - 1);
+    for (unsigned t = 1; t < n_; ++t) workers_.emplace_back([this, t] { work(t); });
+  }
+  thread_pool(const thread_pool&) = delete;
+  thread_pool& operator=(const thread_pool&) = delete;
+  ~thread_pool() {
+    stop_.store(true, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+
+  unsigned size() const { return n_; }
+
+  template <class Job>
+  void run(Job& job) {
+    if (n_ == 1) {
+      job(0u);
+      return;
+    }
+    call_ = [](void* j, unsigned t) { (*static_cast<Job*>(j))(t); };
+    job_ = &job;
+    busy_.store(n_ - 1, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    guarded(0);
+    for (int spin = 0;; ++spin) {
+      const unsigned b = busy_.load(std::memory_order_acquire);
+      if (b == 0) break;
+      if (spin < spin_limit)
+        pause();
+      else
+        busy_.wait(b, std::memory_order_acquire);
+    }
+    for (auto& e : errors_)
+      if (e) {
+        std::exception_ptr first = e;
+        for (auto& x : errors_) x = nullptr;
+        std::rethrow_exception(first);
+      }
+  }
+
+private:
+  static constexpr int spin_limit = 1 << 14;
+
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+
+  void guarded(unsigned t) {
+    try {
+      call_(job_, t);
+    } catch (...) {
+      errors_[t] = std::current_exception();
+    }
+  }
+
+  void work(unsigned t) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      for (int spin = 0;; ++spin) {
+        const std::uint64_t g = generation_.load(std::memory_order_acquire);
+        if (g != seen) {
+          seen = g;
+          break;
+        }
+        if (spin < spin_limit)
+          pause();
+        else
+          generation_.wait(g, std::memory_order_acquire);
+      }
+      if (stop_.load(std::memory_order_relaxed)) return;
+      guarded(t);
+      if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) busy_.notify_one();
+    }
+  }
+
+  unsigned n_;
+  std::vector<std::thread> workers_;
+  std::vector<std::exception_ptr> errors_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<unsigned> busy_{0};
+  std::atomic<bool> stop_{false};
+  void (*call_)(void*, unsigned) = nullptr;
+  void* job_ = nullptr;
+};
+
+/// @brief A lazily created pool owned by one simulation's scratch. Copying a simulation gives
+/// the copy no pool (it makes its own when it first steps), so two copies never share threads.
+class pool_handle {
+public:
+  pool_handle() = default;
+  pool_handle(const pool_handle&) {}
+  pool_handle& operator=(const pool_handle&) { return *this; }
+  pool_handle(pool_handle&&) noexcept = default;
+  pool_handle& operator=(pool_handle&&) noexcept = default;
+
+  thread_pool& get(unsigned threads) {
+    if (!pool_ || pool_->size() != threads) pool_ = std::make_unique<thread_pool>(threads);
+    return *pool_;
+  }
+
+private:
+  std::unique_ptr<thread_pool> pool_;
+};
+
+/// @brief Call f(c) for every chunk c of colour `color` (c = color, color + colors, ...),
+/// spread over the pool's threads by contiguous runs of equal weight (`weight(c)`, e.g. the
+/// chunk's pair count). The split affects only who computes, never the result.
+template <class F, class W>
+void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color, F&& f,
+                    W&& weight) {
+  const unsigned T = pool.size();
+  if (T == 1) {
+    for (std::size_t c = color; c < plan.count; c += plan.colors) f(c);
+    return;
+  }
+  // Boundaries of equal cumulative weight (at most 64 chunks: 16 per colour).
+  std::array<std::size_t, 64> chunks{};
+  std::size_t m = 0;
+  double total = 0;
+  for (std::size_t c = color; c < plan.count; c += plan.colors) {
+    chunks[m++] = c;
+    total += static_cast<double>(weight(c)) + 1.0;
+  }
+  std::array<std::size_t, 257> first{};
+  std::fill(first.begin(), first.begin() + T + 1, m);
+  first[0] = 0;
+  {
+    double acc = 0;
+    unsigned t = 1;
+    for (std::size_t k = 0; k < m && t < T; ++k) {
+      acc += static_cast<double>(weight(chunks[k])) + 1.0;
+      while (t < T && acc >= total * t / T) first[t++] = k + 1;
+    }
+  }
+  auto job = [&](unsigned t) {
+    for (std::size_t k = first[t]; k < first[t + 1]; ++k) f(chunks[k]);
+  };
+  pool.run(job);
+}
+
+/// @brief Call f(t, begin, end) on contiguous particle ranges, range t on thread t.
+template <class F>
+void for_each_range(thread_pool& pool, std::size_t n, F&& f) {
+  const unsigned T = pool.size();
+  if (T == 1) {
+    f(0u, std::size_t{0}, n);
+    return;
+  }
+  auto job = [&](unsigned t) { f(t, n * t / T, n * (t + 1) / T); };
+  pool.run(job);
+}
+
+}  // namespace rockdem::parallel

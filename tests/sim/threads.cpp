@@ -1,0 +1,99 @@
+// The step with several threads (sim/parallel.hpp) gives the same run, bit for bit, as with one:
+// a bonded 2,000-disk rectangle with the paper's model, weakened so that bonds break and
+// contacts form within a few hundred steps, is compressed fast with 1, 2 and 3 threads; the
+// whole state (positions, velocities, spins, bond and contact histories, platens) and the crack
+// log must be equal after every block of steps. A chunk plan over 2,000 disks has 8 chunks, so
+// the colours, the deferred pairs and the merging of cracks are all exercised.
+#include <rockdem/specimen/constructive_packing.hpp>
+
+#include "../support/scenes.hpp"
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace {
+
+using namespace rockdem_test;
+using M = rockdem::paper_model;
+
+rockdem::simulation<M> compressed_specimen(unsigned threads) {
+  const double w = 0.025, h = 0.05;
+  const auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
+                                          rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
+  rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < pk.r.size(); ++i) {
+    lo = std::min(lo, pk.y[i] - pk.r[i]);
+    hi = std::max(hi, pk.y[i] + pk.r[i]);
+  }
+  rockdem::boundary::platen bottom, top;
+  bottom.point = vec2(0.0, lo);
+  bottom.normal = vec2(0.0, 1.0);
+  top.point = vec2(0.0, hi);
+  top.normal = vec2(0.0, -1.0);
+  top.velocity = vec2(0.0, -2.0);  // fast: cracks within a few hundred steps
+  rockdem::laws<M> law;
+  law.bond.tensile_strength = 2e6;
+  law.bond.shear_strength = 8e6;
+  rockdem::settings cfg;
+  cfg.threads = threads;
+  return rockdem::make_simulation<M>(in, {bottom, top}, law, cfg);
+}
+
+}  // namespace
+
+TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
+  auto one = compressed_specimen(1);
+  auto two = compressed_specimen(2);
+  auto three = compressed_specimen(3);
+  const auto plan = rockdem::parallel::plan_chunks(one.st.particles.size());
+  MESSAGE("particles " << one.st.particles.size() << ", bonds " << one.st.bonds.size()
+                       << ", chunks " << plan.count << " of " << plan.size);
+  REQUIRE(plan.count >= 2 * plan.colors);
+  for (int block = 0; block < 6; ++block) {
+    rockdem::run(one, 150);
+    rockdem::run(two, 150);
+    rockdem::run(three, 150);
+    REQUIRE(state_is_finite(one));
+    CHECK(one.st.particles == two.st.particles);
+    CHECK(one.st.particles == three.st.particles);
+    CHECK(one.st.bonds.size() == two.st.bonds.size());
+    CHECK(one.st.contacts.size() == three.st.contacts.size());
+    CHECK(one.st.log.cracks == two.st.log.cracks);
+    CHECK(one.st.log.cracks == three.st.log.cracks);
+    bool same_history = one.st.bonds.size() == three.st.bonds.size();
+    for (std::size_t k = 0; same_history && k < one.st.bonds.size(); ++k)
+      same_history = one.st.bonds[k].a == three.st.bonds[k].a &&
+                     one.st.bonds[k].s.fs == three.st.bonds[k].s.fs &&
+                     one.st.bonds[k].s.m == three.st.bonds[k].s.m;
+    CHECK(same_history);
+    for (std::size_t k = 0; k < one.st.walls.size(); ++k)
+      CHECK(one.st.walls[k].force == two.st.walls[k].force);
+  }
+  MESSAGE("after 900 steps: " << one.st.broken << " bonds broken, " << one.st.contacts.size()
+                              << " contact candidates");
+  CHECK(one.st.broken > 50);  // the run did exercise breakage
+}
+
+TEST_CASE("threads outside [1, 256] are refused by name") {
+  rockdem::settings cfg;
+  cfg.threads = 0;
+  CHECK(error_message([&] { cfg.validate(); }).find("threads") != std::string::npos);
+  cfg.threads = 257;
+  CHECK_THROWS_AS(cfg.validate(), rockdem::parameter_error);
+}
+
+TEST_CASE("an exception in a worker thread reaches the caller") {
+  rockdem::parallel::thread_pool pool(2);
+  auto job = [](unsigned t) {
+    if (t == 1) throw rockdem::instability_error("worker failed");
+  };
+  CHECK_THROWS_WITH_AS(pool.run(job), "worker failed", rockdem::instability_error);
+  int sum = 0;
+  std::vector<int> part(2, 0);
+  auto ok = [&](unsigned t) { part[t] = static_cast<int>(t) + 1; };
+  pool.run(ok);
+  sum = part[0] + part[1];
+  CHECK(sum == 3);  // the pool still works after an error
+}
