@@ -83,7 +83,7 @@ struct timoshenko_beam {
   static double normal_stiffness(const state_type& s) { return s.kn; }
   static double shear_stiffness(const state_type& s) { return s.ks; }
   static double rotational_stiffness(const state_type& s) {
-    return s.kn * s.diameter * s.diameter / 12.0;  // E I / L = (E D / L) D^2 / 12
+    return s.kn * s.diameter * s.diameter * (1.0 / 12.0);  // E I / L = (E D / L) D^2 / 12
   }
 
   /// @brief One step of eq 1-3: the normal force from the total stretch, the shear force and the
@@ -97,11 +97,14 @@ struct timoshenko_beam {
   /// @brief Section 2.2: the bond breaks when the tensile stress reaches sigma_c (criterion 1) or
   /// the shear stress reaches tau_c (criterion 2), with sigma = fn/D and tau = fs/D (eq 13-14,
   /// spring forces only). The crack is classified by criteria 1-3; its energy is eq 15.
+  /// @brief True when the bond breaks (section 2.2), compared as forces (sigma_c D, tau_c D) so
+  /// that the intact case costs no division.
+  bool fails(const state_type& s, const force& f) const {
+    return f.fn <= -tensile_strength * s.diameter || std::abs(f.fs) >= shear_strength * s.diameter;
+  }
+
   std::optional<crack> check_failure(const state_type& s, const force& f) const {
-    // Compared as forces (sigma_c D, tau_c D) so that the intact case costs no division.
-    const bool tension = f.fn <= -tensile_strength * s.diameter;
-    const bool shear = std::abs(f.fs) >= shear_strength * s.diameter;
-    if (!tension && !shear) [[likely]]
+    if (!fails(s, f)) [[likely]]
       return std::nullopt;
     crack c;
     c.sigma = f.fn / s.diameter;

@@ -43,13 +43,21 @@ struct leapfrog {
   template <bool Rot, bool Implicit>
   static update_report advance(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
                                double local_alpha, std::size_t first, std::size_t last) {
+    if (local_alpha > 0) return update<true>(p, l, dt, local_alpha, first, last);
+    return update<false>(p, l, dt, 0.0, first, last);
+  }
+
+private:
+  template <bool Local, bool Rot, bool Implicit>
+  static update_report update(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
+                              double local_alpha, std::size_t first, std::size_t last) {
     update_report rep;
     rep.worst = first;
     for (std::size_t i = first; i < last; ++i) {
       vec2 f = l.f[i];
       double tq = 0;
       if constexpr (Rot) tq = l.torque[i];
-      if (local_alpha > 0) {  // Cundall's local damping, against the current velocity
+      if constexpr (Local) {  // Cundall's local damping, against the current velocity
         f.x() -= local_alpha * std::abs(f.x()) * sign(p.v[i].x());
         f.y() -= local_alpha * std::abs(f.y()) * sign(p.v[i].y());
         if constexpr (Rot) tq -= local_alpha * std::abs(tq) * sign(p.rot.omega[i]);
@@ -99,9 +107,13 @@ struct leapfrog {
       }
       p.x[i] += dt * p.v[i];
       if constexpr (Rot) p.rot.theta[i] += dt * p.rot.omega[i];
-      double move = dt * p.v[i].norm() / p.r[i];
-      if constexpr (Rot) move += dt * std::abs(p.rot.omega[i]);
-      if (!(move <= rep.max_relative_move)) {  // also catches NaN
+      // The step's move in radii, dt |v| / r + dt |w|, compared as dt |v| + dt |w| r against
+      // the largest so far times r: the division only where a new largest is found.
+      const double r = p.r[i];
+      double move_r = dt * p.v[i].norm();
+      if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[i]) * r;
+      if (!(move_r <= rep.max_relative_move * r)) [[unlikely]] {  // also catches NaN
+        const double move = move_r / r;
         if (!std::isfinite(move)) {
           if (rep.finite) rep.worst = i;
           rep.finite = false;
@@ -115,7 +127,6 @@ struct leapfrog {
     return rep;
   }
 
-private:
   static double sign(double v) { return (v > 0) - (v < 0); }
 };
 

@@ -159,28 +159,39 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
     vec2* __restrict f = w.load.f.data();
     damping_block* __restrict blk = implicit ? w.load.block.data() : nullptr;
     bond_record<M>* __restrict bonds = st.bonds.data();
+    // Plain scalars below: Eigen's 2-vectors cost shuffles here. The pair order a < b and the
+    // chunk's bond range (a in [lo, hi)) are invariants of the caller, so only b is checked.
+    (void)lo;
+    (void)hi;
     for (std::size_t q = first; q < last; ++q) {
       auto& bd = bonds[q];
       const index_t a = bd.a, b = bd.b;
-      if (a < lo || a >= hi || b < lo || b >= limit) [[unlikely]] {
+      if (b >= limit) [[unlikely]] {
         deferred.push_back(q);
         continue;
       }
-      const vec2 dx = x[b] - x[a];
-      const double d = dx.norm();
-      const vec2 n = dx * (1.0 / d);
-      const vec2 t = perp(n);
-      const vec2 va = v[a], vb = v[b];
+      const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
+      const double d = std::sqrt(dx * dx + dy * dy);
+      const double inv_d = 1.0 / d;
+      const double nx = dx * inv_d, ny = dy * inv_d;  // n; t = perp(n) = (-ny, nx)
+      const double vax = v[a].x(), vay = v[a].y(), vbx = v[b].x(), vby = v[b].y();
       const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
       double wa = 0, wb = 0;
       if constexpr (rot) wa = om[a], wb = om[b];
-      const double na = n.dot(va), nb = n.dot(vb), ta = t.dot(va), tb = t.dot(vb);
-      const bond::kinematics k{n, d, nb - na, tb - ta - h * (wa + wb), wb - wa};
+      const double na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
+      const double ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
+      const bond::kinematics k{vec2(nx, ny), d, nb - na, tb - ta - h * (wa + wb), wb - wa};
       const bond::force fr = law.update(bd.s, k, dt);
-      if (auto c = law.check_failure(bd.s, fr)) [[unlikely]] {
+      bool broke;
+      if constexpr (requires { law.fails(bd.s, fr); })
+        broke = law.fails(bd.s, fr);  // the cheap test; the crack is built only when it breaks
+      else
+        broke = law.check_failure(bd.s, fr).has_value();
+      if (broke) [[unlikely]] {
+        auto c = law.check_failure(bd.s, fr);
         c->time = st.time;
         c->step = st.step;
-        c->position = x[a] + h * n;
+        c->position = x[a] + h * vec2(nx, ny);
         c->a = a;
         c->b = b;
         cracks.push_back(*c);
@@ -203,10 +214,11 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
           Ta += cs * h * sb;
           Fb_t -= cs * sa;
           Tb += cs * h * sa;
-          const double nxx = n.x() * n.x(), nyy = n.y() * n.y(), nxy = n.x() * n.y();
+          const double nxx = nx * nx, nyy = ny * ny, nxy = nx * ny;
           const double bxx = cn * nxx + cs * nyy, byy = cn * nyy + cs * nxx,
                        bxy = (cn - cs) * nxy;  // t t^T = [ny^2, -nx ny; -nx ny, nx^2]
-          const double bxw = cs * h * t.x(), byw = cs * h * t.y(), bww = cs * h * h;
+          const double csh = cs * h;
+          const double bxw = -csh * ny, byw = csh * nx, bww = csh * h;
           damping_block& A = blk[a];
           damping_block& B = blk[b];
           A.xx += bxx, A.xy += bxy, A.yy += byy;
@@ -225,8 +237,10 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
           Tb += cs * h * ws;
         }
       }
-      f[a] += Fa_n * n + Fa_t * t;
-      f[b] += Fb_n * n + Fb_t * t;
+      f[a].x() += Fa_n * nx - Fa_t * ny;
+      f[a].y() += Fa_n * ny + Fa_t * nx;
+      f[b].x() += Fb_n * nx - Fb_t * ny;
+      f[b].y() += Fb_n * ny + Fb_t * nx;
       if constexpr (rot) {
         tq[a] += Ta;
         tq[b] += Tb;
@@ -403,7 +417,8 @@ namespace detail {
 template <class M>
 void ensure_pair_order(simulation<M>& sim) {
   auto& st = sim.st;
-  if (sim.work.checked_step == st.step) return;
+  // Verified at this step or the one before: the lists are as the last pass left them.
+  if (sim.work.checked_step == st.step || sim.work.checked_step + 1 == st.step) return;
   auto key_order = [](const auto& x, const auto& y) {
     return neighbor::pair_key(x.a, x.b) < neighbor::pair_key(y.a, y.b);
   };
