@@ -3,8 +3,13 @@
 // (Class II), or a continuous servo on radial strain, Okubo's combination or the AE energy.
 // Outputs go to --out DIR: curve.csv, cracks.csv, summary.json, stress_strain.svg,
 // crack_map.svg and particles_*.vtk. Run with --help for every parameter.
+//
+// Long runs: --checkpoint_every STEPS writes DIR/checkpoint.rdem every STEPS steps; after a crash
+// or a kill, --resume DIR goes on from it with the options of the run in DIR, and writes the
+// same curve.csv and cracks.csv as an uninterrupted run would have, bit for bit.
 
 #include <rockdem/io/atomic_file.hpp>
+#include <rockdem/io/checkpoint.hpp>
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
@@ -20,6 +25,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -28,11 +34,15 @@ namespace fs = std::filesystem;
 using sim_type = simulation<paper_model>;
 using rig_type = lab::rig<paper_model>;
 
+constexpr const char* checkpoint_name = "checkpoint.rdem";
+
 struct parameters {
   lab::paper_parameters model;  // Table 2 (Case 1) and the specimen
   lab::loading_options loading;
   std::string out = "out/paper_ucs";
-  std::int64_t snapshots = 1;  // 1: VTK particle snapshots at the start, peak and end
+  std::int64_t snapshots = 1;         // 1: VTK particle snapshots at the start, peak and end
+  std::int64_t checkpoint_every = 0;  // steps between checkpoints; 0: none
+  std::string resume;                 // the output directory of a run to go on with
 };
 
 io::options make_options(parameters& p) {
@@ -43,7 +53,45 @@ io::options make_options(parameters& p) {
   p.model.add_to(o);
   p.loading.add_to(o);
   o.integer("snapshots", p.snapshots, 0, 1, "1: VTK snapshots at the start, the peak and the end");
+  o.integer("checkpoint_every", p.checkpoint_every, 0, 1'000'000'000'000,
+            std::string("steps between checkpoints OUT/") + checkpoint_name +
+                ", written between control intervals (also --checkpoint-every; 0: none)");
+  o.text("resume", p.resume,
+         "DIR: go on with the run in DIR from its checkpoint, with its options (only "
+         "--checkpoint_every and --threads may be given too)");
   return o;
+}
+
+// What the observer below keeps between intervals; saved in each checkpoint (section
+// "paper_ucs.program") since summary.json and the VTK files depend on it.
+struct observer_state {
+  std::string start_vtk, peak_vtk;
+  double peak_seen = 0;
+  double elapsed_before = 0;  // s, the resumed run's progress clock
+};
+
+constexpr std::uint32_t program_section_version = 1;
+
+void add_program_section(io::run_checkpoint& c, const parameters& p, const observer_state& o,
+                         double elapsed) {
+  io::section_writer w;
+  w(p.snapshots, "snapshots")(p.checkpoint_every, "checkpoint_every");
+  w(o.start_vtk, "start_vtk")(o.peak_vtk, "peak_vtk")(o.peak_seen, "peak_seen")(elapsed, "elapsed");
+  c.add("paper_ucs.program", program_section_version, std::move(w).bytes());
+}
+
+void read_program_section(const io::run_checkpoint& c, parameters& p, observer_state& o,
+                          bool keep_checkpoint_every) {
+  io::section_reader in(c, "paper_ucs.program", program_section_version);
+  std::int64_t every = 0;
+  in(p.snapshots, "snapshots")(every, "checkpoint_every");
+  in(o.start_vtk, "start_vtk")(o.peak_vtk, "peak_vtk")(o.peak_seen, "peak_seen");
+  in(o.elapsed_before, "elapsed");
+  in.finish();
+  if ((p.snapshots != 0 && p.snapshots != 1) || every < 0)
+    in.fail("corrupted (snapshots " + std::to_string(p.snapshots) + ", checkpoint_every " +
+            std::to_string(every) + ")");
+  if (!keep_checkpoint_every) p.checkpoint_every = every;
 }
 
 // One progress line; the time left assumes the test ends near 1.6 x the peak strain so far.
@@ -69,25 +117,36 @@ std::string snapshot_vtk(const sim_type& s) {
                            &s.st.particles.rot.theta, &broken);
 }
 
-int run(parameters& p) {
+int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   const fs::path out = io::make_output_directory(p.out);
+  const fs::path checkpoint = out / checkpoint_name;
+  // A fresh run leaves no checkpoint of an earlier run in its directory for --resume to find.
+  if (!resume) {
+    std::error_code ec;
+    fs::remove(checkpoint, ec);
+    if (ec) throw io_error("cannot remove " + checkpoint.string() + ": " + ec.message());
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return st.elapsed_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   // VTK: the state at the highest stress seen is kept in memory and written at the end.
-  std::string start_vtk, peak_vtk;
-  double peak_seen = 0;
   const auto observe = [&](const sim_type& s, const rig_type& r) {
-    if (p.snapshots > 0 && start_vtk.empty()) start_vtk = snapshot_vtk(s);
+    if (p.snapshots > 0 && st.start_vtk.empty()) st.start_vtk = snapshot_vtk(s);
     if (r.intervals % 5 == 0) progress(r, elapsed());
-    if (p.snapshots > 0 && r.curve.back().axial_stress > peak_seen) {
-      peak_seen = r.curve.back().axial_stress;
-      if (r.intervals % 5 == 0) peak_vtk = snapshot_vtk(s);
+    if (p.snapshots > 0 && r.curve.back().axial_stress > st.peak_seen) {
+      st.peak_seen = r.curve.back().axial_stress;
+      if (r.intervals % 5 == 0) st.peak_vtk = snapshot_vtk(s);
     }
   };
-  lab::ucs_outcome o = lab::run_paper_ucs(p.model, p.loading, false, observe);
+  lab::checkpoint_options ck;
+  ck.every = static_cast<std::uint64_t>(p.checkpoint_every);
+  ck.file = checkpoint;
+  ck.resume = resume;
+  ck.add_sections = [&](io::run_checkpoint& c) { add_program_section(c, p, st, elapsed()); };
+  lab::ucs_outcome o = lab::run_paper_ucs(p.model, p.loading, false, observe, ck);
   const auto& test = o.test;
   const auto& pk = o.specimen;
   if (!o.control_failure.empty()) std::fprintf(stderr, "\n%s\n", o.control_failure.c_str());
@@ -114,6 +173,9 @@ int run(parameters& p) {
   j.key("shear_cracks").value(test.sim.st.log.shear);
   j.key("ae_energy_J").value(test.sim.st.log.energy);
   j.key("peak_step").value(curve[res.peak].step);
+  j.key("checkpoints_written").value(o.checkpoints);
+  j.key("resumed_from_step").value(o.resumed_from_step);
+  if (o.energy_audit) lab::summarize_energy_audit(j, *o.energy_audit);
   j.key("parameters").begin_object();
   for (const auto& [k, v] : make_options(p).values()) j.key(k).value(v);
   j.end_object();
@@ -131,8 +193,9 @@ int run(parameters& p) {
                         curve[res.peak].step,
                         "cracks, " + title + " (tensile filled, shear open)"));
   if (p.snapshots > 0) {
-    if (!start_vtk.empty()) io::write_file_atomically(out / "particles_0_start.vtk", start_vtk);
-    if (!peak_vtk.empty()) io::write_file_atomically(out / "particles_1_peak.vtk", peak_vtk);
+    if (!st.start_vtk.empty())
+      io::write_file_atomically(out / "particles_0_start.vtk", st.start_vtk);
+    if (!st.peak_vtk.empty()) io::write_file_atomically(out / "particles_1_peak.vtk", st.peak_vtk);
     io::write_file_atomically(out / "particles_2_end.vtk", snapshot_vtk(test.sim));
   }
   io::write_file_atomically(out / "summary.json", j.str());
@@ -143,13 +206,60 @@ int run(parameters& p) {
   return o.control_failure.empty() ? 0 : 3;
 }
 
+// The flag names given on the command line ("--name value" or "--name=value").
+std::vector<std::string> flag_names(const std::vector<std::string>& args) {
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a.size() < 3 || a.compare(0, 2, "--") != 0) continue;
+    const auto eq = a.find('=');
+    names.push_back(a.substr(2, eq == std::string::npos ? std::string::npos : eq - 2));
+    if (eq == std::string::npos) ++k;  // skip the value
+  }
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   parameters p;
   return rockdem::io::guarded_main("paper_ucs", [&] {
+    // --checkpoint-every is the spelling of --checkpoint_every that the issue asked for.
+    std::vector<std::string> args(argv + 1, argv + argc);
+    for (std::string& a : args)
+      if (a == "--checkpoint-every" || a.starts_with("--checkpoint-every="))
+        a.replace(0, 18, "--checkpoint_every");
+    std::vector<const char*> argv2{argv[0]};
+    for (const std::string& a : args) argv2.push_back(a.c_str());
     io::options o = make_options(p);
-    if (!o.parse(argc, argv, std::cout)) return 0;
-    return run(p);
+    if (!o.parse(static_cast<int>(argv2.size()), argv2.data(), std::cout)) return 0;
+    if (p.resume.empty()) return run(p, nullptr, {});
+
+    // Resuming: every option comes from the checkpoint, so that the run goes on as it began.
+    bool every_given = false, threads_given = false;
+    const std::int64_t threads = p.model.threads;
+    for (const std::string& name : flag_names(args)) {
+      if (name == "checkpoint_every") {
+        every_given = true;
+      } else if (name == "threads") {
+        threads_given = true;  // the results do not depend on it
+      } else if (name != "resume") {
+        throw parameter_error("--" + name +
+                              " cannot be given with --resume: a resumed run takes its options "
+                              "from its checkpoint (only --checkpoint_every and --threads may "
+                              "change)");
+      }
+    }
+    const fs::path dir = p.resume;
+    // Everything is read and checked before anything in DIR is written.
+    const io::run_checkpoint c = io::load_run_checkpoint(dir / checkpoint_name);
+    const lab::paper_ucs_setup setup = lab::read_paper_ucs_setup(c);
+    p.model = setup.model;
+    if (threads_given) p.model.threads = threads;
+    p.loading = setup.loading;
+    observer_state st;
+    read_program_section(c, p, st, every_given);
+    p.out = dir.string();
+    return run(p, &c, std::move(st));
   });
 }

@@ -3,14 +3,21 @@
 // bond and contact histories, the crack log), with neighbour rebuilds and bond breakage on both
 // sides of the stop; every kind of damaged file (each truncation length, flipped bytes, wrong
 // magic, version or model, absurd counts, bad indices) is refused with one line naming the file;
-// and the writer leaves either the old file or the new one, never a temporary.
+// and the writer leaves either the old file or the new one, never a temporary. Run checkpoints:
+// their sections round-trip and every damage is refused the same way; a compression test saved
+// between two control intervals (simulation, rig, controller, run) and restored into a freshly
+// built test goes on to the same end bit for bit, under rollback, servo and axial control.
 #include "rockdem/io/checkpoint.hpp"
 
 #include "rockdem/bond/none.hpp"
 #include "rockdem/contact/none.hpp"
+#include "rockdem/control/axial_strain.hpp"
+#include "rockdem/control/rollback.hpp"
+#include "rockdem/control/servo.hpp"
 #include "rockdem/damping/local_cundall.hpp"
 #include "rockdem/damping/none.hpp"
 #include "rockdem/io/atomic_file.hpp"
+#include "rockdem/lab/ucs.hpp"
 #include "rockdem/sim/build.hpp"
 
 #include <doctest/doctest.h>
@@ -19,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -553,4 +561,298 @@ TEST_CASE("write_file_atomically: whole files or none, and no temporaries left b
     CHECK(message_of([&] { (void)io::read_file(dir.path); }) ==
           "cannot read " + dir.path.string() + ": Is a directory");
   }
+}
+
+// --- run checkpoints: sections, and a compression run resumed between two control intervals ----
+
+namespace {
+
+/// A run checkpoint with three small sections and a state section.
+io::run_checkpoint sample_run_checkpoint() {
+  io::run_checkpoint c;
+  c.add("state", io::checkpoint_version, io::serialize(uninterrupted().at_stop));
+  io::section_writer w;
+  w(1.25, "x")(std::string("radial"), "name")(true, "flag")(std::uint64_t{7}, "n");
+  c.add("first", 3, std::move(w).bytes());
+  c.add("empty", 1, "");
+  c.add("last", 1, "tail");
+  return c;
+}
+
+std::string run_refusal(std::string_view bytes) {
+  return message_of([&] { (void)io::parse_run_checkpoint(bytes, std::string(damaged)); });
+}
+
+/// The 51 mm x 143 mm specimen with 150 particles, Table 2 laws: small enough that a whole
+/// radially controlled test to 70% past the peak takes a second or two.
+lab::compression_test<paper_model> small_test() {
+  lab::specimen_options o;
+  o.particles = 150;
+  const lab::packed_specimen pk = lab::pack_rectangle(o);
+  return lab::make_compression_test<paper_model>(pk.packing, o.width, o.height, {}, {}, {}, 125);
+}
+
+lab::stop_options small_stop() {
+  lab::stop_options s;
+  s.post_peak_fraction = 0.7;
+  return s;
+}
+
+/// Controllers set as lab::run_paper_ucs sets them (radial rate 0.1 /s, 1000-step intervals).
+control::rollback<> radial_controller() {
+  control::rollback<> c;
+  c.rate = 0.1;
+  c.interval = 1000;
+  c.tolerance = 0.05;
+  c.max_velocity = 10;
+  c.initial_velocity = 0.1 * 0.143 / 0.3;
+  return c;
+}
+control::servo<> servo_controller() {
+  control::servo<> c;
+  c.rate = 0.1;
+  c.kp = 0.143 / (0.3 * 5e-4);
+  c.ti = 4 * 5e-4;
+  c.interval = 50;
+  c.max_velocity = 10;
+  return c;
+}
+control::axial_strain axial_controller() {
+  control::axial_strain c;
+  c.velocity = 0.1;
+  return c;
+}
+
+template <class T>
+std::string fields_of(const T& v) {
+  io::section_writer w;
+  w(v, "");
+  return std::move(w).bytes();
+}
+
+/// Where a run ended: its state, rig and controller as bytes, and why it stopped.
+struct run_end {
+  std::string state, rig, controller;
+  lab::stop_reason why{};
+};
+
+template <class Controller>
+run_end end_of(const lab::compression_test<paper_model>& t, const Controller& c,
+               lab::stop_reason why) {
+  return {io::serialize(t.sim.st), fields_of(t.rig), fields_of(c), why};
+}
+
+/// The whole run from the start, with a checkpoint (as bytes) after every interval and the
+/// interval's length in steps.
+template <class Controller>
+run_end run_saving(Controller c, std::vector<std::string>& saved,
+                   std::vector<std::uint64_t>& lengths) {
+  auto t = small_test();
+  lab::compression_run run;
+  std::uint64_t last_step = 0;
+  const auto why = lab::run_compression(
+      t, c, small_stop(), [](const auto&, const auto&) {}, run,
+      [&](const auto& sim, const auto&, const lab::compression_run& now) {
+        io::run_checkpoint k;
+        lab::add_compression(k, t, c, now);
+        saved.push_back(io::serialize(k));
+        lengths.push_back(sim.st.step - last_step);
+        last_step = sim.st.step;
+      });
+  return end_of(t, c, why);
+}
+
+/// A freshly built test and controller, restored from `bytes` and run to the end.
+template <class Controller>
+run_end resume(Controller c, const std::string& bytes, std::uint64_t& from_step) {
+  auto t = small_test();
+  lab::compression_run run;
+  lab::load_compression(io::parse_run_checkpoint(bytes, "resume"), t, c, run);
+  CHECK(run.started);
+  from_step = t.sim.st.step;
+  const auto why = lab::run_compression(
+      t, c, small_stop(), [](const auto&, const auto&) {}, run,
+      [](const auto&, const auto&, const auto&) {});
+  return end_of(t, c, why);
+}
+
+}  // namespace
+
+TEST_CASE("run checkpoints: sections round-trip, damage is refused with one line") {
+  const io::run_checkpoint c = sample_run_checkpoint();
+  const std::string good = io::serialize(c);
+  const io::run_checkpoint back = io::parse_run_checkpoint(good, "sample");
+  REQUIRE(back.sections.size() == 4);
+  CHECK(io::serialize(back) == good);
+  CHECK(back.get("last", 1) == "tail");
+  CHECK(back.get("empty", 1).empty());
+  {
+    io::section_reader in(back, "first", 3);
+    double x = 0;
+    std::string name;
+    bool flag = false;
+    std::uint64_t n = 0;
+    in(x)(name)(flag)(n);
+    in.finish();
+    CHECK(x == 1.25);
+    CHECK(name == "radial");
+    CHECK(flag);
+    CHECK(n == 7);
+  }
+  // Layout: 24 header bytes, the sections, 8 checksum bytes.
+  CHECK(std::string_view(good).substr(0, 8) == "RDEMRUNS");
+  CHECK(get_u64(good, 16) == good.size() - 32);
+
+  const auto refused = [](const std::string& msg, std::string_view words) {
+    INFO(msg);
+    CHECK(msg.starts_with("checkpoint damaged.ckpt"));
+    CHECK(contains(msg, words));
+    CHECK(!contains(msg, "\n"));
+  };
+  SUBCASE("every truncation") {
+    for (std::size_t n = 0; n < good.size(); n += (n < 64 || n + 16 > good.size()) ? 1 : 97) {
+      CAPTURE(n);
+      refused(run_refusal(std::string_view(good).substr(0, n)), "truncated");
+    }
+  }
+  SUBCASE("a flipped byte anywhere") {
+    for (std::size_t k = 0; k < good.size(); k += (k < 64 || k + 16 > good.size()) ? 1 : 53) {
+      CAPTURE(k);
+      std::string bad = good;
+      bad[k] = static_cast<char>(bad[k] ^ 0x10);
+      const std::string msg = run_refusal(bad);
+      if (k < 8)
+        refused(msg, "bad magic");
+      else if (k < 12)
+        refused(msg, "format version");
+      else if (k >= 16 && k < 24)
+        refused(msg, get_u64(bad, 16) > get_u64(good, 16) ? "truncated" : "corrupted");
+      else
+        refused(msg, "corrupted (checksum mismatch)");
+    }
+  }
+  SUBCASE("another container version, a state checkpoint, some other file") {
+    std::string bad = good;
+    bad[8] = 2;
+    refused(run_refusal(bad), "format version 2, this build reads 1");
+    refused(run_refusal(io::serialize(uninterrupted().at_stop)), "a state checkpoint");
+    refused(run_refusal("step,time_s\n"), "not a rockdem run checkpoint (bad magic)");
+  }
+  SUBCASE("a missing section, another section version, a short or long section") {
+    io::run_checkpoint named = back;
+    named.source = std::string(damaged);
+    refused(message_of([&] { (void)named.get("rig", 1); }), "no section 'rig'");
+    refused(message_of([&] { (void)named.get("first", 1); }),
+            "section 'first' has format version 3, this build reads 1");
+    refused(message_of([&] {
+              io::section_reader in(named, "last", 1);
+              std::uint64_t v = 0;
+              in(v, "v");
+            }),
+            "checkpoint damaged.ckpt, section last: truncated (v needs 8 bytes, 4 left)");
+    refused(message_of([&] {
+              io::section_reader in(named, "last", 1);
+              std::uint8_t v = 0;
+              in(v, "v");
+              in.finish();
+            }),
+            "section last: corrupted (3 bytes after the last field)");
+    refused(message_of([&] {
+              io::section_reader in(named, "last", 1);  // 't' is not a bool
+              bool v = false;
+              in(v, "v");
+            }),
+            "corrupted (v is 116, not 0 or 1)");
+  }
+  SUBCASE("a damaged state section under a valid container") {
+    io::run_checkpoint bad = back;
+    bad.sections[0].bytes[100] ^= 0x01;
+    refused(message_of([&] {
+              (void)io::read_simulation<paper_model>(
+                  io::parse_run_checkpoint(io::serialize(bad), std::string(damaged)));
+            }),
+            "checkpoint damaged.ckpt, section state: corrupted (checksum mismatch)");
+  }
+}
+
+TEST_CASE("save and load: a run checkpoint file") {
+  scratch_dir dir("run-checkpoint");
+  const fs::path file = dir.path / "run.rdem";
+  io::save_run_checkpoint(file, sample_run_checkpoint());
+  CHECK(dir.names() == std::vector<std::string>{"run.rdem"});
+  const io::run_checkpoint back = io::load_run_checkpoint(file);
+  CHECK(back.source == file.string());
+  CHECK(io::serialize(back) == io::serialize(sample_run_checkpoint()));
+  std::string bytes = io::read_file(file);
+  bytes.resize(bytes.size() / 2);
+  io::write_file_atomically(file, bytes);
+  CHECK(message_of([&] {
+          (void)io::load_run_checkpoint(file);
+        }).starts_with("checkpoint " + file.string() + ": truncated"));
+}
+
+TEST_CASE_TEMPLATE("a compression run restored between two intervals goes on bit for bit",
+                   Controller, control::rollback<>, control::servo<>, control::axial_strain) {
+  Controller c;
+  if constexpr (std::same_as<Controller, control::rollback<>>)
+    c = radial_controller();
+  else if constexpr (std::same_as<Controller, control::servo<>>)
+    c = servo_controller();
+  else
+    c = axial_controller();
+
+  std::vector<std::string> saved;
+  std::vector<std::uint64_t> lengths;
+  const run_end whole = run_saving(c, saved, lengths);
+  REQUIRE(saved.size() > 4);
+  CHECK(whole.why == lab::stop_reason::post_peak);
+
+  // Resume from a third of the way, from the last interval, and (for the rollback) from the first
+  // interval after one that was cut short: then the controller's next interval length is not
+  // its nominal one, which only its saved state knows.
+  std::vector<std::size_t> from = {saved.size() / 3, saved.size() - 1};
+  if constexpr (std::same_as<Controller, control::rollback<>>) {
+    std::size_t cut = 0;
+    for (std::size_t k = 1; k < lengths.size() && !cut; ++k)
+      if (lengths[k] * 4 <= c.interval) cut = k;
+    REQUIRE(cut > 0);  // the specimen's failure makes the rollback halve its interval
+    from.push_back(cut);
+    MESSAGE("rollback: " << saved.size() << " intervals, one of " << lengths[cut]
+                         << " steps at interval " << cut);
+  }
+  for (const std::size_t k : from) {
+    CAPTURE(k);
+    std::uint64_t step = 0;
+    const run_end resumed = resume(c, saved[k], step);
+    CHECK(step > 0);
+    CHECK(resumed.why == whole.why);
+    // Compared as bytes (every double bit for bit); as bools, to keep binary out of the report.
+    const bool same_rig = resumed.rig == whole.rig, same_state = resumed.state == whole.state;
+    const bool same_controller = resumed.controller == whole.controller;
+    CHECK(same_rig);
+    CHECK(same_controller);
+    CHECK(same_state);
+  }
+}
+
+TEST_CASE("a compression checkpoint of another specimen is refused, and nothing is changed") {
+  auto t = small_test();
+  lab::specimen_options o;
+  o.particles = 150;
+  o.seed = 2;
+  const lab::packed_specimen pk = lab::pack_rectangle(o);
+  auto other = lab::make_compression_test<paper_model>(pk.packing, o.width, o.height, {}, {});
+  io::run_checkpoint k;
+  k.source = std::string(damaged);
+  const control::rollback<> c = radial_controller();
+  lab::add_compression(k, other, c, lab::compression_run{true, 3});
+  const std::string before_state = io::serialize(t.sim.st), before_rig = fields_of(t.rig);
+  lab::compression_run run;
+  control::rollback<> d = c;
+  const std::string msg = message_of([&] { lab::load_compression(k, t, d, run); });
+  INFO(msg);
+  CHECK(msg.starts_with("checkpoint damaged.ckpt: written for another specimen"));
+  CHECK(io::serialize(t.sim.st) == before_state);
+  CHECK(fields_of(t.rig) == before_rig);
+  CHECK(!run.started);
 }

@@ -27,6 +27,13 @@ struct axial_strain {
     r.advance(s, interval);
     ++r.intervals;
   }
+
+  /// @brief Nothing changes during a run (the platen speed is in the simulation state): an empty
+  /// field list, for checkpoints (`describe(ar, c)`, io/checkpoint.hpp).
+  template <class Ar>
+  friend void describe(Ar&, const axial_strain&) {}
+  template <class Ar>
+  friend void describe(Ar&, axial_strain&) {}
 };
 
 }  // namespace rockdem::control

@@ -100,8 +100,31 @@ struct rollback {
     }
   }
 
+  /// @brief The fields that change during a run, for checkpoints (`describe(ar, c)`,
+  /// io/checkpoint.hpp): with the settings above, which the caller sets as for the original run,
+  /// they are where the control stands between two intervals. Keep this list in step with the
+  /// members: a field left out would make a resumed run differ.
+  template <class Ar, class Self>
+  static void describe_state(Ar& ar, Self& c) {
+    ar(c.misses, "rollback.misses");
+    ar(c.y0, "rollback.y0");
+    ar(c.t0, "rollback.t0");
+    ar(c.velocity, "rollback.velocity");
+    ar(c.response, "rollback.response");
+    ar(c.max_error, "rollback.max_error");
+    ar(c.current_, "rollback.current_interval");
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, rollback& c) {
+    describe_state(ar, c);
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, const rollback& c) {
+    describe_state(ar, c);
+  }
+
 private:
-  std::uint64_t current_ = 0;
+  std::uint64_t current_ = 0;  ///< length of the next interval, steps (0: `interval`)
 
   template <class Sim, class Rig>
   bool try_interval(Sim& s, Rig& r, std::uint64_t steps, bool take_best) {

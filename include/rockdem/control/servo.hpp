@@ -60,6 +60,24 @@ struct servo {
     r.advance(s, interval);
     ++r.intervals;
   }
+
+  /// @brief The fields that change during a run, for checkpoints (`describe(ar, c)`,
+  /// io/checkpoint.hpp); the settings are the caller's, as for the original run.
+  template <class Ar, class Self>
+  static void describe_state(Ar& ar, Self& c) {
+    ar(c.y0, "servo.y0");
+    ar(c.t0, "servo.t0");
+    ar(c.integral, "servo.integral");
+    ar(c.max_error, "servo.max_error");
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, servo& c) {
+    describe_state(ar, c);
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, const servo& c) {
+    describe_state(ar, c);
+  }
 };
 
 }  // namespace rockdem::control

@@ -23,18 +23,25 @@
 ///
 /// Not in the file: the laws, the settings, the time step and the skin. They belong to the
 /// simulation the state is loaded into, which the caller builds as the original was built.
+///
+/// A run checkpoint (`run_checkpoint`, below) wraps this file as its `state` section, beside the
+/// time step and skin and whatever else a long run needs to go on (the rig, the controller, the
+/// program's options): one file, one checksum, each part with its own version.
 
 #include "rockdem/core/error.hpp"
 #include "rockdem/io/atomic_file.hpp"
 #include "rockdem/sim/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -107,6 +114,11 @@ template <class T>
 struct is_vector : std::false_type {};
 template <class T, class A>
 struct is_vector<std::vector<T, A>> : std::true_type {};
+
+template <class T>
+struct is_array : std::false_type {};
+template <class T, std::size_t N>
+struct is_array<std::array<T, N>> : std::true_type {};
 
 template <class T>
 struct is_particle_store : std::false_type {};
@@ -229,6 +241,15 @@ struct writer {
         put(v.data(), v.size() * sizeof(E));
       else
         for (const E& e : v) (*this)(e, "");
+    } else if constexpr (std::same_as<T, std::string>) {
+      const std::uint64_t n = v.size();
+      put(&n, sizeof n);
+      put(v.data(), v.size());
+    } else if constexpr (is_array<T>::value) {
+      for (const auto& e : v) (*this)(e, "");
+    } else if constexpr (std::same_as<T, bool>) {
+      const std::uint8_t b = v ? 1 : 0;
+      put(&b, sizeof b);
     } else if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
       put(&v, sizeof v);
     } else {
@@ -262,7 +283,8 @@ struct reader {
   std::string_view source;
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw io_error("checkpoint " + std::string(source) + ": " + what);
+    // Escaped: a name read from a damaged file may hold any byte, a newline too.
+    throw io_error(detail::printable("checkpoint " + std::string(source) + ": " + what));
   }
 
   void get(void* p, std::size_t n, std::string_view name) {
@@ -294,6 +316,22 @@ struct reader {
         get(v.data(), v.size() * sizeof(E), name);
       else
         for (E& e : v) (*this)(e, name);
+    } else if constexpr (std::same_as<T, std::string>) {
+      std::uint64_t n = 0;
+      get(&n, sizeof n, name);
+      if (n > in.size())
+        fail("truncated (" + std::string(name) + " claims " + std::to_string(n) + " bytes, " +
+             std::to_string(in.size()) + " left)");
+      v.assign(in.data(), static_cast<std::size_t>(n));
+      in.remove_prefix(static_cast<std::size_t>(n));
+    } else if constexpr (is_array<T>::value) {
+      for (auto& e : v) (*this)(e, name);
+    } else if constexpr (std::same_as<T, bool>) {
+      std::uint8_t b = 0;  // a bool holding another byte would be undefined behaviour
+      get(&b, sizeof b, name);
+      if (b > 1)
+        fail("corrupted (" + std::string(name) + " is " + std::to_string(b) + ", not 0 or 1)");
+      v = b == 1;
     } else if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
       get(&v, sizeof v, name);
     } else {
@@ -349,6 +387,33 @@ void check_consistent(const state<M>& st, const reader& r) {
         bad("wall contact " + std::to_string(k) + " joins platen " +
             std::to_string(st.wall_contacts[k].wall) + " of " + std::to_string(st.walls.size()) +
             " and particle " + std::to_string(st.wall_contacts[k].p) + " of " + std::to_string(n));
+  }
+  // What the kernels and the writers (VTK, crack maps index by a crack's particles) assume.
+  const auto finite = [](const vec2& u) { return std::isfinite(u.x()) && std::isfinite(u.y()); };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!finite(p.x[i]) || !finite(p.v[i]))
+      bad("particle " + std::to_string(i) + " has a non-finite position or velocity");
+    if (!(p.r[i] > 0) || !std::isfinite(p.r[i]) || !(p.inv_mass[i] >= 0) ||
+        !std::isfinite(p.inv_mass[i]))
+      bad("particle " + std::to_string(i) + " has radius " + rockdem::detail::format_value(p.r[i]) +
+          " and inverse mass " + rockdem::detail::format_value(p.inv_mass[i]));
+  }
+  if constexpr (M::log_type::enabled) {
+    std::size_t tensile = 0;
+    for (std::size_t k = 0; k < st.log.cracks.size(); ++k) {
+      const bond::crack& c = st.log.cracks[k];
+      if (c.a >= n || c.b >= n || static_cast<unsigned>(c.mode) > 1 ||
+          static_cast<unsigned>(c.criterion) > 1)
+        bad("crack " + std::to_string(k) + " joins particles " + std::to_string(c.a) + " and " +
+            std::to_string(c.b) + " of " + std::to_string(n) + ", mode " +
+            std::to_string(static_cast<unsigned>(c.mode)) + ", criterion " +
+            std::to_string(static_cast<unsigned>(c.criterion)));
+      tensile += c.mode == bond::crack_mode::tensile;
+    }
+    if (tensile != st.log.tensile || st.log.cracks.size() - tensile != st.log.shear)
+      bad("the crack log counts " + std::to_string(st.log.tensile) + " tensile and " +
+          std::to_string(st.log.shear) + " shear cracks, its list " + std::to_string(tensile) +
+          " and " + std::to_string(st.log.cracks.size() - tensile));
   }
 }
 
@@ -448,6 +513,260 @@ void save_checkpoint(const std::filesystem::path& path, const simulation<M>& sim
 template <class M>
 void load_checkpoint(const std::filesystem::path& path, simulation<M>& sim) {
   sim.st = deserialize<M>(read_file(path), path.string());
+}
+
+// --- run checkpoints: named, versioned sections
+// ---------------------------------------------------
+
+/// @brief The first 8 bytes of every run checkpoint.
+inline constexpr std::string_view run_checkpoint_magic = "RDEMRUNS";
+/// @brief The container version this build writes and the only one it reads.
+inline constexpr std::uint32_t run_checkpoint_version = 1;
+/// @brief Bytes before the sections: magic, version, section count, length of the sections.
+inline constexpr std::size_t run_checkpoint_header_size = 8 + 4 + 4 + 8;
+
+/// @brief One part of a run checkpoint: what a component needs to go on (the simulation state,
+/// the rig, the controller, a program's options), with its own format version.
+struct checkpoint_section {
+  std::string name;
+  std::uint32_t version = 1;
+  std::string bytes;
+};
+
+/// @brief Everything a long run needs to go on where it stopped, as named, versioned sections,
+/// so that each component saves and checks its own part and a new component adds a section
+/// without touching the others. In a file (`save_run_checkpoint`):
+///
+/// | offset | size | field                                                        |
+/// |--------|------|--------------------------------------------------------------|
+/// | 0      | 8    | magic `RDEMRUNS`                                             |
+/// | 8      | 4    | container version, uint32 (= 1)                              |
+/// | 12     | 4    | section count N, uint32                                      |
+/// | 16     | 8    | length L of the sections, uint64                             |
+/// | 24     | L    | N sections, each: name length (uint32), name, version        |
+/// |        |      | (uint32), payload length P (uint64), P payload bytes         |
+/// | 24 + L | 8    | FNV-1a 64 of bytes [0, 24 + L), uint64                       |
+///
+/// Sections written by this library: `state` (the state<M> checkpoint above, whole, with its own
+/// version, model signature and checksum), `time_step` (dt and skin, which state<M> leaves out),
+/// and the laboratory's `rig`, `controller`, `compression_run` and `paper_ucs` (lab/ucs.hpp,
+/// lab/paper_ucs.hpp). Payloads are fields in the encoding of the state payload (section_writer).
+struct run_checkpoint {
+  std::string source = "(in memory)";  ///< names the checkpoint in error messages (its file)
+  std::vector<checkpoint_section> sections;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw io_error(detail::printable("checkpoint " + source + ": " + what));  // one line
+  }
+  /// @brief Add a section; a name may appear once.
+  void add(std::string name, std::uint32_t version, std::string bytes) {
+    if (find(name)) throw std::logic_error("run checkpoint: section '" + name + "' added twice");
+    sections.push_back({std::move(name), version, std::move(bytes)});
+  }
+  const checkpoint_section* find(std::string_view name) const {
+    for (const auto& s : sections)
+      if (s.name == name) return &s;
+    return nullptr;
+  }
+  /// @brief The payload of section `name`, which must be there in format `version`.
+  /// @throws io_error naming the checkpoint and the section otherwise.
+  std::string_view get(std::string_view name, std::uint32_t version) const {
+    const checkpoint_section* s = find(name);
+    if (!s) fail("no section '" + std::string(name) + "' (not written by this program?)");
+    if (s->version != version)
+      fail("section '" + std::string(name) + "' has format version " + std::to_string(s->version) +
+           ", this build reads " + std::to_string(version));
+    return s->bytes;
+  }
+};
+
+/// @brief Fields into the payload of a section, encoded as the state payload is: arithmetic
+/// values as their bytes, bool as one byte, vec2 as x then y, a vector or string as its count
+/// then its elements, a std::array as its elements, and any other type through the field list
+/// its `describe(ar, value)` gives (an overload found by argument-dependent lookup).
+class section_writer {
+public:
+  template <class T>
+  section_writer& operator()(const T& v, std::string_view name = "") {
+    w_(v, name);
+    return *this;
+  }
+  std::string bytes() && { return std::move(w_.out); }
+
+private:
+  detail::writer<false> w_;
+};
+
+/// @brief Fields back out of the payload of section `name` (format `version`), each checked
+/// against the bytes left; `finish` refuses bytes after the last field. Errors are io_errors
+/// "checkpoint <source>, section <name>: ...".
+class section_reader {
+public:
+  section_reader(const run_checkpoint& c, std::string_view name, std::uint32_t version)
+      : source_(c.source + ", section " + std::string(name)), r_{c.get(name, version), source_} {}
+  section_reader(const section_reader&) = delete;  // r_ views source_
+  section_reader& operator=(const section_reader&) = delete;
+
+  template <class T>
+  section_reader& operator()(T& v, std::string_view name = "") {
+    r_(v, name);
+    return *this;
+  }
+  void finish() const {
+    if (!r_.in.empty())
+      fail("corrupted (" + std::to_string(r_.in.size()) + " bytes after the last field)");
+  }
+  [[noreturn]] void fail(const std::string& what) const { r_.fail(what); }
+
+private:
+  std::string source_;
+  detail::reader r_;
+};
+
+/// @brief The run checkpoint as bytes (the layout of run_checkpoint's comment).
+inline std::string serialize(const run_checkpoint& c) {
+  detail::writer<false> w;
+  w.out.append(run_checkpoint_magic);
+  w.put(&run_checkpoint_version, sizeof run_checkpoint_version);
+  const auto count = static_cast<std::uint32_t>(c.sections.size());
+  w.put(&count, sizeof count);
+  const std::uint64_t unknown_length = 0;
+  w.put(&unknown_length, sizeof unknown_length);
+  for (const checkpoint_section& s : c.sections) {
+    const auto name_length = static_cast<std::uint32_t>(s.name.size());
+    w.put(&name_length, sizeof name_length);
+    w.put(s.name.data(), s.name.size());
+    w.put(&s.version, sizeof s.version);
+    const std::uint64_t length = s.bytes.size();
+    w.put(&length, sizeof length);
+    w.put(s.bytes.data(), s.bytes.size());
+  }
+  const std::uint64_t length = w.out.size() - run_checkpoint_header_size;
+  std::memcpy(w.out.data() + run_checkpoint_header_size - 8, &length, sizeof length);
+  const std::uint64_t sum = fnv1a_64(w.out);
+  w.put(&sum, sizeof sum);
+  return std::move(w.out);
+}
+
+/// @brief The sections of a run checkpoint written by `serialize`: magic, version, length and
+/// checksum are checked first, then each section header against the bytes left. What the
+/// sections hold is checked by whoever reads them.
+/// @throws io_error "checkpoint <source>: ..." saying what is wrong, on one line.
+inline run_checkpoint parse_run_checkpoint(std::string_view bytes,
+                                           std::string source = "(in memory)") {
+  run_checkpoint c;
+  c.source = std::move(source);
+  detail::reader r{bytes, c.source};
+  const std::size_t size = bytes.size();
+  const std::string_view magic = run_checkpoint_magic;
+  if (bytes.substr(0, magic.size()) != magic.substr(0, std::min(size, magic.size())))
+    r.fail(bytes.substr(0, checkpoint_magic.size()) == checkpoint_magic
+               ? "a state checkpoint (io::load_checkpoint), not a run checkpoint"
+               : "not a rockdem run checkpoint (bad magic)");
+  if (size >= 12) {
+    std::uint32_t version;
+    std::memcpy(&version, bytes.data() + 8, sizeof version);
+    if (version != run_checkpoint_version)
+      r.fail("format version " + std::to_string(version) + ", this build reads " +
+             std::to_string(run_checkpoint_version));
+  }
+  constexpr std::size_t frame = run_checkpoint_header_size + checkpoint_checksum_size;
+  if (size < frame)
+    r.fail("truncated (" + std::to_string(size) + " bytes, the header and checksum alone take " +
+           std::to_string(frame) + ")");
+  const std::uint64_t length = detail::load_u64(bytes.data() + 16);
+  if (length != size - frame)
+    r.fail((length > size - frame ? "truncated (" : "corrupted (") + std::to_string(size) +
+           " bytes, the header says " +
+           (length > std::numeric_limits<std::uint64_t>::max() - frame
+                ? std::string("more than 2^64")
+                : std::to_string(length + frame)) +
+           ")");
+  if (fnv1a_64(bytes.substr(0, size - checkpoint_checksum_size)) !=
+      detail::load_u64(bytes.data() + size - checkpoint_checksum_size))
+    r.fail("corrupted (checksum mismatch)");
+  std::uint32_t count;
+  std::memcpy(&count, bytes.data() + 12, sizeof count);
+  r.in = bytes.substr(run_checkpoint_header_size, static_cast<std::size_t>(length));
+  for (std::uint32_t k = 0; k < count; ++k) {
+    checkpoint_section s;
+    std::uint32_t name_length = 0;
+    r.get(&name_length, sizeof name_length, "section name");
+    if (name_length > r.in.size()) r.fail("truncated (section " + std::to_string(k) + "'s name)");
+    s.name.assign(r.in.data(), name_length);
+    r.in.remove_prefix(name_length);
+    r.get(&s.version, sizeof s.version, "section version");
+    std::uint64_t n = 0;
+    r.get(&n, sizeof n, "section length");
+    if (n > r.in.size())
+      r.fail("truncated (section '" + s.name + "' claims " + std::to_string(n) + " bytes, " +
+             std::to_string(r.in.size()) + " left)");
+    s.bytes.assign(r.in.data(), static_cast<std::size_t>(n));
+    r.in.remove_prefix(static_cast<std::size_t>(n));
+    if (c.find(s.name)) r.fail("corrupted (section '" + s.name + "' appears twice)");
+    c.sections.push_back(std::move(s));
+  }
+  if (!r.in.empty())
+    r.fail("corrupted (" + std::to_string(r.in.size()) + " bytes after the last section)");
+  return c;
+}
+
+/// @brief Write `c` to `path` atomically (io/atomic_file.hpp): a run killed while saving leaves
+/// the previous checkpoint whole.
+inline void save_run_checkpoint(const std::filesystem::path& path, const run_checkpoint& c) {
+  write_file_atomically(path, serialize(c));
+}
+
+/// @brief Read and check the run checkpoint at `path`; its `source` is the path.
+/// @throws io_error naming `path` when it is missing, not a run checkpoint, of another format
+/// version, truncated or corrupted.
+inline run_checkpoint load_run_checkpoint(const std::filesystem::path& path) {
+  return parse_run_checkpoint(read_file(path), path.string());
+}
+
+/// @brief Add the simulation to a run checkpoint: its state (section `state`, the state<M>
+/// checkpoint whole) and the time step and skin in use (section `time_step`).
+template <class M>
+void add_simulation(run_checkpoint& c, const simulation<M>& sim) {
+  c.add("state", checkpoint_version, serialize(sim.st));
+  section_writer w;
+  w(sim.dt, "dt")(sim.skin, "skin");
+  c.add("time_step", 1, std::move(w).bytes());
+}
+
+/// @brief What `add_simulation` saved: the state, the time step and the skin.
+template <class M>
+struct saved_simulation {
+  state<M> st;
+  double dt = 0;    ///< s
+  double skin = 0;  ///< m
+};
+
+/// @brief Read back what `add_simulation` saved, every field checked.
+/// @throws io_error naming the checkpoint and the section.
+template <class M>
+saved_simulation<M> read_simulation(const run_checkpoint& c) {
+  saved_simulation<M> s{
+      deserialize<M>(c.get("state", checkpoint_version), c.source + ", section state")};
+  section_reader r(c, "time_step", 1);
+  r(s.dt, "dt")(s.skin, "skin");
+  r.finish();
+  if (!(s.dt > 0) || !std::isfinite(s.dt) || !(s.skin >= 0) || !std::isfinite(s.skin))
+    r.fail("corrupted (time step " + std::to_string(s.dt) + " s, skin " + std::to_string(s.skin) +
+           " m)");
+  return s;
+}
+
+/// @brief Replace the state, time step and skin of `sim` with those saved by `add_simulation`.
+/// `sim` must have the laws and settings of the saved run (they are not saved). On error `sim`
+/// is left unchanged.
+/// @throws io_error naming the checkpoint and the section.
+template <class M>
+void load_simulation(const run_checkpoint& c, simulation<M>& sim) {
+  saved_simulation<M> s = read_simulation<M>(c);
+  sim.st = std::move(s.st);
+  sim.dt = s.dt;
+  sim.skin = s.skin;
 }
 
 }  // namespace rockdem::io

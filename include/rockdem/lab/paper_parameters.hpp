@@ -26,6 +26,7 @@ struct paper_parameters {
   double wall_youngs_GPa = 200, wall_poisson = 0.3, wall_friction = 0.3;
   double damping_ratio = 1.0;
   double time_step_fraction = 0.8;
+  std::int64_t threads = 1;  ///< worker threads; results are bit-identical for any count
 
   /// @brief Register the parameters under their flag / config-key names; `rectangle` adds the
   /// specimen's width and height, `platens` the platen material (a test without platens or of
@@ -48,7 +49,9 @@ struct paper_parameters {
           .real("wall_poissons_ratio", wall_poisson, -0.999, 0.499, "platen nu_w")
           .real("wall_friction", wall_friction, 0, 10, "friction on the platens");
     o.real("damping_ratio", damping_ratio, 0, 10, "fraction of critical damping (eq 6, 22)")
-        .real("time_step_fraction", time_step_fraction, 0, 1, "time step / stable bound", true);
+        .real("time_step_fraction", time_step_fraction, 0, 1, "time step / stable bound", true)
+        .integer("threads", threads, 1, 256,
+                 "worker threads of the step (the results do not depend on it)");
   }
 
   rockdem::laws<paper_model> make_laws() const {
@@ -67,6 +70,7 @@ struct paper_parameters {
     rockdem::settings cfg;
     cfg.density = density;
     cfg.time_step_fraction = time_step_fraction;
+    cfg.threads = static_cast<unsigned>(threads);
     return cfg;
   }
   boundary::platen make_platen() const {

@@ -7,13 +7,23 @@
 #include "rockdem/control/axial_strain.hpp"
 #include "rockdem/control/rollback.hpp"
 #include "rockdem/control/servo.hpp"
+#include "rockdem/io/checkpoint.hpp"
+#include "rockdem/lab/observed.hpp"
 #include "rockdem/lab/paper_parameters.hpp"
 #include "rockdem/lab/ucs.hpp"
+#include "rockdem/observe/energy_audit.hpp"
 
 #include <chrono>
+#include <concepts>
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace rockdem::lab {
 
@@ -31,6 +41,7 @@ struct loading_options {
   std::int64_t record_every = 200;  ///< steps between curve points
   double stop_fraction = 0.5;       ///< stop once the stress is below this x peak
   double max_axial_strain = 0.02;
+  std::int64_t energy_audit = 0;  ///< 1: audit the energy balance every step (observe/energy_audit)
 
   /// @brief Register the options; `with_control` false for a program that runs several controls.
   void add_to(io::options& o, bool with_control = true) {
@@ -50,8 +61,151 @@ struct loading_options {
         .integer("record_every", record_every, 1, 100'000'000, "steps between curve points")
         .real("stop_fraction", stop_fraction, 0, 1, "stop when the stress falls below this x peak",
               true)
-        .real("max_axial_strain", max_axial_strain, 0, 1, "stop at this axial strain", true);
+        .real("max_axial_strain", max_axial_strain, 0, 1, "stop at this axial strain", true)
+        .integer("energy_audit", energy_audit, 0, 1,
+                 "1: audit the energy balance every step, reported in summary.json (costs about "
+                 "55% more time per step)");
   }
+};
+
+/// @brief Field list of paper_parameters, for checkpoints (io/checkpoint.hpp). The structured
+/// binding stops the build when a parameter is added and not here.
+template <class Ar, class P>
+  requires std::same_as<std::remove_const_t<P>, paper_parameters>
+void describe(Ar& ar, P& p) {
+  auto& [particles, seed, width_mm, height_mm, youngs_GPa, poisson, tensile_MPa, shear_MPa, density,
+         friction, wall_youngs_GPa, wall_poisson, wall_friction, damping_ratio,
+         time_step_fraction, threads] = p;
+  ar(particles, "particles");
+  ar(seed, "seed");
+  ar(width_mm, "width_mm");
+  ar(height_mm, "height_mm");
+  ar(youngs_GPa, "particle_youngs_modulus_GPa");
+  ar(poisson, "particle_poissons_ratio");
+  ar(tensile_MPa, "bond_tensile_strength_MPa");
+  ar(shear_MPa, "bond_shear_strength_MPa");
+  ar(density, "density");
+  ar(friction, "particle_friction");
+  ar(wall_youngs_GPa, "wall_youngs_modulus_GPa");
+  ar(wall_poisson, "wall_poissons_ratio");
+  ar(wall_friction, "wall_friction");
+  ar(damping_ratio, "damping_ratio");
+  ar(time_step_fraction, "time_step_fraction");
+  ar(threads, "threads");
+}
+
+/// @brief Field list of loading_options, for checkpoints, as for paper_parameters.
+template <class Ar, class L>
+  requires std::same_as<std::remove_const_t<L>, loading_options>
+void describe(Ar& ar, L& l) {
+  auto& [control, platen_velocity, radial_strain_rate, interval, tolerance, max_velocity,
+         servo_time, okubo_alpha, ae_rate, record_every, stop_fraction, max_axial_strain,
+         energy_audit] = l;
+  ar(control, "control");
+  ar(platen_velocity, "platen_velocity");
+  ar(radial_strain_rate, "radial_strain_rate");
+  ar(interval, "interval");
+  ar(tolerance, "tolerance");
+  ar(max_velocity, "max_velocity");
+  ar(servo_time, "servo_time");
+  ar(okubo_alpha, "okubo_alpha");
+  ar(ae_rate, "ae_rate");
+  ar(record_every, "record_every");
+  ar(stop_fraction, "stop_fraction");
+  ar(max_axial_strain, "max_axial_strain");
+  ar(energy_audit, "energy_audit");
+}
+
+/// @brief What run_paper_ucs was given: with these a saved run can be rebuilt and resumed.
+struct paper_ucs_setup {
+  paper_parameters model;
+  loading_options loading;
+  bool local = false;
+};
+
+namespace paper_ucs_detail {
+
+/// The `paper_ucs` section of a checkpoint: the setup, then the run's timings so far.
+struct paper_ucs_section {
+  paper_ucs_setup setup;
+  double wall_seconds = 0;     ///< s, the run's wall time up to the checkpoint
+  double packing_seconds = 0;  ///< s, the first packing's
+
+  template <class Ar, class Self>
+  static void describe_fields(Ar& ar, Self& s) {
+    ar(s.setup.model, "parameters");
+    ar(s.setup.loading, "loading");
+    ar(s.setup.local, "local");
+    ar(s.wall_seconds, "wall_seconds");
+    ar(s.packing_seconds, "packing_seconds");
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, paper_ucs_section& s) {
+    describe_fields(ar, s);
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, const paper_ucs_section& s) {
+    describe_fields(ar, s);
+  }
+};
+
+inline paper_ucs_section read_paper_ucs_section(const io::run_checkpoint& c) {
+  paper_ucs_section s;
+  io::section_reader in(c, "paper_ucs", 1);
+  in(s, "paper_ucs");
+  in.finish();
+  return s;
+}
+
+/// Collects each field's bytes under its name, to say which parameter differs.
+struct field_list {
+  std::vector<std::pair<std::string, std::string>> fields;
+  template <class T>
+  void operator()(const T& v, std::string_view name) {
+    io::section_writer w;
+    w(v, name);
+    fields.emplace_back(std::string(name), std::move(w).bytes());
+  }
+};
+
+/// Refuse to resume a checkpoint written with another setup than `given`, naming the first
+/// parameter that differs (compared bit for bit).
+inline void require_same_setup(const io::run_checkpoint& c, const paper_ucs_setup& saved,
+                               const paper_ucs_setup& given) {
+  field_list a, b;
+  describe(a, saved.model);
+  describe(a, saved.loading);
+  a(saved.local, "local");
+  describe(b, given.model);
+  describe(b, given.loading);
+  b(given.local, "local");
+  for (std::size_t k = 0; k < a.fields.size(); ++k)
+    if (a.fields[k].second != b.fields[k].second)
+      c.fail("written with another " + a.fields[k].first + " than this run's");
+}
+
+}  // namespace paper_ucs_detail
+
+/// @brief The setup a checkpoint of run_paper_ucs was written with (its `paper_ucs` section),
+/// exactly as it was given (every number bit for bit): pass it back to run_paper_ucs to resume.
+/// @throws io_error naming the checkpoint when the section is missing or damaged.
+inline paper_ucs_setup read_paper_ucs_setup(const io::run_checkpoint& c) {
+  return paper_ucs_detail::read_paper_ucs_section(c).setup;
+}
+
+/// @brief Checkpoints of run_paper_ucs.
+struct checkpoint_options {
+  /// Steps between checkpoints: one is written at the end of the first control interval that
+  /// reaches each multiple of `every` accepted steps (where the run can be resumed exactly);
+  /// 0: none.
+  std::uint64_t every = 0;
+  std::filesystem::path file;  ///< replaced atomically by each checkpoint
+  /// Go on with the run saved here (written by run_paper_ucs with the same setup) instead of
+  /// starting one.
+  const io::run_checkpoint* resume = nullptr;
+  /// Called for each checkpoint before it is written: add the caller's own sections (its options,
+  /// its observers' state: whatever its outputs depend on).
+  std::function<void(io::run_checkpoint&)> add_sections;
 };
 
 /// @brief What a test produced.
@@ -59,9 +213,13 @@ struct ucs_outcome {
   packed_specimen specimen;
   compression_test<paper_model> test;
   stop_reason why = stop_reason::max_steps;
-  std::string control_failure;  ///< empty unless the controller gave up
-  double tracking_error = 0;    ///< largest feedback error the controller accepted
-  double wall_seconds = 0;
+  std::string control_failure;          ///< empty unless the controller gave up
+  double tracking_error = 0;            ///< largest feedback error the controller accepted
+  double wall_seconds = 0;              ///< of the whole run, the part before a resume included
+  std::uint64_t resumed_from_step = 0;  ///< step of the checkpoint resumed from; 0: not resumed
+  std::uint64_t checkpoints = 0;        ///< checkpoints written by this call
+  /// With loading_options::energy_audit: the balance since the start (or the resumed step).
+  std::optional<observe::energy_audit_report> energy_audit;
 };
 
 /// @brief Macroscopic results read off the curve.
@@ -87,16 +245,27 @@ inline ucs_results analyse(const std::vector<measure::curve_point>& curve) {
 }
 
 /// @brief Pack, build and run the test. `observe(sim, rig)` is called after every control
-/// interval; `local` records the 3 x 3 local strains (section 5.3).
+/// interval; `local` records the 3 x 3 local strains (section 5.3). With `ck`, checkpoints are
+/// written every `ck.every` steps, or the run saved in `*ck.resume` goes on: the specimen is
+/// packed and the test built again from the same setup, then the simulation, rig, controller and
+/// run state are restored, so that the results are bit for bit those of an uninterrupted run.
+/// A checkpoint that does not fit this setup is refused (io_error) before any step is taken.
 template <class Observer>
 ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, bool local,
-                          Observer&& observe) {
+                          Observer&& observe, const checkpoint_options& ck) {
+  paper_ucs_detail::paper_ucs_section saved;
+  if (ck.resume) {
+    saved = paper_ucs_detail::read_paper_ucs_section(*ck.resume);
+    paper_ucs_detail::require_same_setup(*ck.resume, saved.setup, {p, l, local});
+  }
+  const double wall_before = saved.wall_seconds;
   const specimen_options so = p.make_specimen();
   packed_specimen pk = pack_rectangle(so);
+  if (ck.resume) pk.seconds = saved.packing_seconds;  // the first run's
   auto test = make_compression_test<paper_model>(pk.packing, so.width, so.height, p.make_laws(),
                                                  p.make_settings(), p.make_platen(),
                                                  static_cast<std::uint64_t>(l.record_every), local);
-  ucs_outcome out{std::move(pk), std::move(test), {}, {}, 0, 0};
+  ucs_outcome out{std::move(pk), std::move(test), {}, {}, 0, 0, 0, 0, {}};
   auto& t = out.test;
   stop_options stop;
   stop.post_peak_fraction = l.stop_fraction;
@@ -104,12 +273,53 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
   const double H = so.height;
   const double nu = 0.3;  // a typical rock Poisson's ratio: only scales the first guesses and gains
   const auto t0 = std::chrono::steady_clock::now();
+  const auto wall = [&] {
+    return wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // Restore the run if resuming, then drive it, writing a checkpoint between intervals.
+  const auto drive = [&](auto& controller) {
+    compression_run run;
+    if (ck.resume) {
+      load_compression(*ck.resume, t, controller, run);
+      out.resumed_from_step = t.sim.st.step;
+    }
+    const auto next_after = [&](std::uint64_t step) { return (step / ck.every + 1) * ck.every; };
+    std::uint64_t next = ck.every ? next_after(t.sim.st.step) : 0;
+    const auto between = [&](const auto& sim, const auto&, const compression_run& now) {
+      if (ck.every == 0 || sim.st.step < next) return;
+      io::run_checkpoint c;
+      c.source = ck.file.string();
+      io::section_writer w;
+      w(paper_ucs_detail::paper_ucs_section{{p, l, local}, wall(), out.specimen.seconds},
+        "paper_ucs");
+      c.add("paper_ucs", 1, std::move(w).bytes());
+      add_compression(c, t, controller, now);
+      if (ck.add_sections) ck.add_sections(c);
+      io::save_run_checkpoint(ck.file, c);
+      ++out.checkpoints;
+      next = next_after(sim.st.step);
+    };
+    if (!l.energy_audit) return run_compression(t, controller, stop, observe, run, between);
+    // The audit sees every step through the rig (lab/observed.hpp); checkpoints keep the
+    // controller itself.
+    observe::energy_audit<paper_model> audit(t.sim, static_cast<std::uint64_t>(l.record_every));
+    observed_controller audited{controller, audit};
+    try {
+      const stop_reason why = run_compression(t, audited, stop, observe, run, between);
+      out.energy_audit = audit.report();
+      return why;
+    } catch (...) {
+      out.energy_audit = audit.report();
+      throw;
+    }
+  };
   try {
     if (l.control == "axial") {
       control::axial_strain c;
       c.velocity = l.platen_velocity;
       c.interval = static_cast<std::uint64_t>(l.interval);
-      out.why = run_compression(t, c, stop, observe);
+      out.why = drive(c);
     } else if (l.control == "radial") {
       control::rollback<> c;
       c.rate = l.radial_strain_rate;
@@ -118,7 +328,7 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       c.max_velocity = l.max_velocity;
       c.initial_velocity = l.radial_strain_rate * H / nu;
       try {
-        out.why = run_compression(t, c, stop, observe);
+        out.why = drive(c);
       } catch (...) {
         out.tracking_error = c.max_error;
         throw;
@@ -136,7 +346,7 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
         c.ti = 4 * l.servo_time;
         c.interval = 50;
         c.max_velocity = l.max_velocity;
-        out.why = run_compression(t, c, stop, observe);
+        out.why = drive(c);
         out.tracking_error = c.max_error;
       };
       if (l.control == "servo")
@@ -152,8 +362,16 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
   } catch (const control::control_error& e) {
     out.control_failure = e.what();
   }
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.wall_seconds = wall();
   return out;
+}
+
+/// @brief Pack, build and run the test, without checkpoints. `observe(sim, rig)` is called after
+/// every control interval; `local` records the 3 x 3 local strains (section 5.3).
+template <class Observer>
+ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, bool local,
+                          Observer&& observe) {
+  return run_paper_ucs(p, l, local, std::forward<Observer>(observe), checkpoint_options{});
 }
 
 }  // namespace rockdem::lab

@@ -75,11 +75,54 @@ struct rig {
     if (local) local_axial.resize(n);
   }
 
+  /// @brief Every field, for checkpoints (`describe(ar, rig)`, io/checkpoint.hpp). The structured
+  /// binding stops the build when a field is added to the rig and not here.
+  template <class Ar, class Self>
+  static void describe_fields(Ar& ar, Self& r) {
+    auto& [bottom_, top_, width_, height_, top0_, gauges_, local_, local_gauges_, record_every_,
+           curve_, local_axial_, intervals_, reruns_, rerun_steps_] = r;
+    ar(bottom_, "rig.bottom");
+    ar(top_, "rig.top");
+    ar(width_, "rig.width");
+    ar(height_, "rig.height");
+    ar(top0_, "rig.top0");
+    describe_gauges(ar, gauges_);
+    ar(local_, "rig.local");
+    for (auto& g : local_gauges_) describe_gauges(ar, g);
+    ar(record_every_, "rig.record_every");
+    ar(curve_, "rig.curve");
+    ar(local_axial_, "rig.local_axial");
+    ar(intervals_, "rig.intervals");
+    ar(reruns_, "rig.reruns");
+    ar(rerun_steps_, "rig.rerun_steps");
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, rig& r) {
+    describe_fields(ar, r);
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, const rig& r) {
+    describe_fields(ar, r);
+  }
+
   /// @brief Run `n` steps, recording every `record_every`-th.
   void advance(simulation<M>& s, std::uint64_t n) {
     for (std::uint64_t k = 0; k < n; ++k) {
       step(s);
       if (s.st.step % record_every == 0) record(s);
+    }
+  }
+
+private:
+  // Field by field: a gauge's padding bytes would make two checkpoints of one state differ.
+  template <class Ar, class G>
+  static void describe_gauges(Ar& ar, G& g) {
+    for (auto* q : {&g.axial, &g.radial}) {
+      auto& [lo, hi, axis, span0] = *q;
+      ar(lo, "gauge.lo");
+      ar(hi, "gauge.hi");
+      ar(axis, "gauge.axis");
+      ar(span0, "gauge.span0");
     }
   }
 };

@@ -1,9 +1,11 @@
 #pragma once
 /// @file
-/// @brief The facts every test's summary.json reports about its specimen and its run.
+/// @brief The facts every test's summary.json reports about its specimen and its run, and the
+/// energy audit of a run that had one.
 
 #include "rockdem/io/json.hpp"
 #include "rockdem/lab/ucs.hpp"
+#include "rockdem/observe/energy_audit.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -28,6 +30,37 @@ inline void summarize_run(io::json_writer& j, const packed_specimen& pk, double 
       .value(wall_seconds * 1e9 /
              static_cast<double>(std::max<std::uint64_t>(1, steps + rerun_steps)) /
              static_cast<double>(pk.stats.particles));
+}
+
+/// @brief An "energy_audit" object (observe/energy_audit.hpp), J/m, at the last recorded level:
+/// the platen work, the stored strain energy, the kinetic energy, the damping and friction
+/// dissipation, the crack release (and its eq 15 part), the energy of contacts that formed
+/// loaded and of the tangential springs' stiffness changes, the residual, and the largest
+/// |residual| / platen work over the recorded levels (`max_relative_residual`, at
+/// `max_residual_step`).
+inline void summarize_energy_audit(io::json_writer& j, const observe::energy_audit_report& r) {
+  const observe::energy_balance& e = r.last;
+  j.key("energy_audit").begin_object();
+  j.key("step").value(e.step);
+  j.key("platen_work_J").value(e.platen_work);
+  j.key("initial_J").value(e.initial);
+  j.key("strain_J").value(e.strain);
+  j.key("strain_bonds_J").value(e.strain_bonds);
+  j.key("kinetic_J").value(e.kinetic);
+  j.key("damping_J").value(e.damping);
+  j.key("friction_J").value(e.friction);
+  j.key("crack_release_J").value(e.crack_release);
+  j.key("crack_eq15_J").value(e.crack_eq15);
+  j.key("contact_formation_J").value(e.contact_formation);
+  j.key("stiffness_change_J").value(e.stiffness_change);
+  j.key("platen_work_felt_J").value(e.platen_work_felt);
+  j.key("residual_J").value(e.residual());
+  j.key("relative_residual").value(e.relative_residual());
+  j.key("max_relative_residual").value(r.max_relative_residual);
+  j.key("max_residual_step").value(r.max_residual_step);
+  j.key("recorded_levels").value(r.points);
+  j.key("rewinds").value(r.rewinds);
+  j.end_object();
 }
 
 }  // namespace rockdem::lab

@@ -4,6 +4,7 @@
 /// fixed bottom platen and a top platen driven by a loading controller, with gauges and
 /// crack log, run until the stress has fallen well below its peak.
 
+#include "rockdem/io/checkpoint.hpp"
 #include "rockdem/lab/rig.hpp"
 #include "rockdem/measure/curve.hpp"
 #include "rockdem/sim/build.hpp"
@@ -13,6 +14,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 namespace rockdem::lab {
 
@@ -131,20 +134,50 @@ inline const char* to_string(stop_reason r) {
   }
 }
 
-/// @brief Drive the test with `controller` until a stop criterion; `progress(sim, rig)` is
-/// called after every control interval.
-template <class M, class Controller, class Progress>
+/// @brief What run_compression keeps from one control interval to the next besides the test
+/// and the controller: with them it is where a run stands, and a checkpoint saves it.
+struct compression_run {
+  bool started = false;      ///< the controller has been started
+  std::uint64_t bonds0 = 0;  ///< bonds at the start (stop_options::min_crack_fraction counts them)
+
+  template <class Ar, class Self>
+  static void describe_fields(Ar& ar, Self& r) {
+    auto& [started_, bonds0_] = r;
+    ar(started_, "compression_run.started");
+    ar(bonds0_, "compression_run.bonds0");
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, compression_run& r) {
+    describe_fields(ar, r);
+  }
+  template <class Ar>
+  friend void describe(Ar& ar, const compression_run& r) {
+    describe_fields(ar, r);
+  }
+};
+
+/// @brief Drive the test with `controller` until a stop criterion, going on from where `run`
+/// stands: unless `run.started`, the controller is started first. `progress(sim, rig)` is called
+/// after every control interval; `between(sim, rig, run)` after every interval that does not end
+/// the test, where test, controller and `run` may be saved and later restored to go on exactly
+/// as if the run had not stopped (the rollback controller is between two accepted intervals).
+template <class M, class Controller, class Progress, class Between>
 stop_reason run_compression(compression_test<M>& t, Controller& controller,
-                            const stop_options& stop, Progress&& progress) {
+                            const stop_options& stop, Progress&& progress, compression_run& run,
+                            Between&& between) {
   stop.validate();
   auto& sim = t.sim;
   auto& r = t.rig;
-  controller.start(sim, r);
-  double peak = 0;
-  const double bonds0 = static_cast<double>(sim.st.bonds.size());
+  if (!run.started) {
+    run.bonds0 = sim.st.bonds.size();
+    controller.start(sim, r);
+    run.started = true;
+  }
+  const double bonds0 = static_cast<double>(run.bonds0);
   for (;;) {
     controller.advance(sim, r);
     progress(static_cast<const simulation<M>&>(sim), static_cast<const lab::rig<M>&>(r));
+    double peak = 0;
     for (const auto& p : r.curve) peak = std::max(peak, p.axial_stress);
     const auto& last = r.curve.back();
     const double broken = static_cast<double>(sim.st.broken);
@@ -153,7 +186,89 @@ stop_reason run_compression(compression_test<M>& t, Controller& controller,
       return stop_reason::post_peak;
     if (last.axial_strain > stop.max_axial_strain) return stop_reason::max_strain;
     if (sim.st.step >= stop.max_steps) return stop_reason::max_steps;
+    between(static_cast<const simulation<M>&>(sim), static_cast<const lab::rig<M>&>(r),
+            static_cast<const compression_run&>(run));
   }
+}
+
+/// @brief Drive the test with `controller` until a stop criterion; `progress(sim, rig)` is
+/// called after every control interval.
+template <class M, class Controller, class Progress>
+stop_reason run_compression(compression_test<M>& t, Controller& controller,
+                            const stop_options& stop, Progress&& progress) {
+  compression_run run;
+  return run_compression(t, controller, stop, std::forward<Progress>(progress), run,
+                         [](const auto&, const auto&, const auto&) {});
+}
+
+/// @brief Add a compression run to a run checkpoint: the simulation (sections `state` and
+/// `time_step`, io::add_simulation), the rig, the controller's state and `run`. Call it where
+/// run_compression calls `between`.
+template <class M, class Controller>
+void add_compression(io::run_checkpoint& c, const compression_test<M>& t,
+                     const Controller& controller, const compression_run& run) {
+  const auto fields = [](const auto& value, std::string_view name) {
+    io::section_writer w;
+    w(value, name);
+    return std::move(w).bytes();
+  };
+  io::add_simulation(c, t.sim);
+  c.add("rig", 1, fields(t.rig, "rig"));
+  c.add("controller", 1, fields(controller, "controller"));
+  c.add("compression_run", 1, fields(run, "compression_run"));
+}
+
+/// @brief Restore a compression run saved by add_compression into `t`, `controller` and `run`,
+/// which must be built and set as for the saved run (same specimen, laws, settings and
+/// controller settings); run_compression then goes on as if the run had not stopped. Nothing is
+/// changed unless every section reads back and agrees with the test.
+/// @throws io_error naming the checkpoint and the section.
+template <class M, class Controller>
+void load_compression(const io::run_checkpoint& c, compression_test<M>& t, Controller& controller,
+                      compression_run& run) {
+  io::saved_simulation<M> sim = io::read_simulation<M>(c);
+  if (!(sim.st.particles.r == t.sim.st.particles.r))
+    c.fail("written for another specimen (" + std::to_string(sim.st.particles.size()) +
+           " particles, this test has " + std::to_string(t.sim.st.particles.size()) +
+           (sim.st.particles.size() == t.sim.st.particles.size() ? ", other radii)" : ")"));
+  lab::rig<M> rig;
+  {
+    io::section_reader in(c, "rig", 1);
+    in(rig, "rig");
+    in.finish();
+    const std::size_t n = sim.st.particles.size();
+    bool gauges_ok = true;
+    const auto check = [&](const measure::region_gauges& g) {
+      for (const auto* q : {&g.axial, &g.radial})
+        gauges_ok =
+            gauges_ok && q->lo < n && q->hi < n && (q->axis == 0 || q->axis == 1) && q->span0 > 0;
+    };
+    check(rig.gauges);
+    if (rig.local)
+      for (const auto& g : rig.local_gauges) check(g);
+    if (!gauges_ok || rig.top >= sim.st.walls.size() || rig.bottom >= sim.st.walls.size() ||
+        rig.record_every == 0 || rig.curve.empty() ||
+        (rig.local && rig.local_axial.size() != rig.curve.size()))
+      in.fail("inconsistent rig (gauges, platens, record interval or curve)");
+  }
+  Controller ctl = controller;
+  {
+    io::section_reader in(c, "controller", 1);
+    in(ctl, "controller");
+    in.finish();
+  }
+  compression_run saved;
+  {
+    io::section_reader in(c, "compression_run", 1);
+    in(saved, "compression_run");
+    in.finish();
+  }
+  t.sim.st = std::move(sim.st);
+  t.sim.dt = sim.dt;
+  t.sim.skin = sim.skin;
+  t.rig = std::move(rig);
+  controller = std::move(ctl);
+  run = saved;
 }
 
 }  // namespace rockdem::lab
