@@ -92,6 +92,13 @@ public:
     }
     double h = 2.0 * rmax + skin;
     const vec2 ext = hi - lo;
+    // Finite positions can still span more than the largest double (e.g. +-1e308): the cell
+    // size would become inf, inf/inf a NaN cell count, and the cell indices undefined.
+    if (!ext.allFinite())
+      throw instability_error(
+          "contact detection: the particles span a region too large to grid (extent " +
+          std::to_string(ext.x()) + " m x " + std::to_string(ext.y()) +
+          " m); positions must stay within +-1e307 m");
     const double max_cells = 2.0 * static_cast<double>(n) + 16.0;
     while ((std::floor(ext.x() / h) + 1) * (std::floor(ext.y() / h) + 1) > max_cells) h *= 1.5;
     nx_ = static_cast<std::size_t>(ext.x() / h) + 1;
