@@ -122,6 +122,12 @@ double secant_modulus(const std::vector<lab::tension_point>& c) {
 }
 
 int run(parameters& p) {
+  // What make_tension_test refuses after the packing, refused before any output or work.
+  if (!(2 * p.grip_depth_mm < p.model.height_mm))
+    throw parameter_error("--grip_depth_mm = " + rockdem::detail::format_value(p.grip_depth_mm) +
+                          " is outside the allowed range [0, --height_mm / 2 = " +
+                          rockdem::detail::format_value(p.model.height_mm / 2) +
+                          "): the grips must leave a free length");
   const fs::path out = io::make_output_directory(p.out);
 
   lab::specimen_options so;

@@ -78,3 +78,43 @@ foreach(mode IN ITEMS find_package add_subdirectory)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS consumer)
 endforeach()
+
+# --- examples.bad_input: every example program refuses bad input on one line ----------------------
+# tests/examples/bad_input.sh runs each program of examples/ (the same glob as
+# examples/CMakeLists.txt) with bad flags, config files, output directories and checkpoints;
+# ctest reports it skipped (exit 77) when the examples have not been built yet.
+if(ROCKDEM_BUILD_EXAMPLES)
+  find_program(ROCKDEM_BASH bash REQUIRED)
+  file(GLOB ROCKDEM_EXAMPLE_PROGRAMS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.cpp)
+  set(example_programs)
+  foreach(source IN LISTS ROCKDEM_EXAMPLE_PROGRAMS)
+    get_filename_component(name ${source} NAME_WE)
+    list(APPEND example_programs $<TARGET_FILE:${name}>)
+  endforeach()
+  add_test(NAME examples.bad_input
+    COMMAND ${ROCKDEM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/bad_input.sh ${example_programs})
+  set_tests_properties(examples.bad_input PROPERTIES
+    TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS examples SKIP_RETURN_CODE 77)
+  if(ROCKDEM_SANITIZE)
+    set_property(TEST examples.bad_input APPEND PROPERTY ENVIRONMENT
+      "UBSAN_OPTIONS=print_stacktrace=1")
+  endif()
+endif()
+
+# --- examples.paper_ucs_resume: a killed run resumed from its checkpoint ---------------------------
+# tests/examples/paper_ucs_resume.sh kills paper_ucs with SIGKILL after a checkpoint, resumes it
+# with --resume and compares curve.csv and cracks.csv with an uninterrupted run's, byte for byte
+# (radial and axial control); damaged checkpoints must be refused with one line, nothing written.
+# Skipped (exit 77) when paper_ucs has not been built yet.
+if(ROCKDEM_BUILD_EXAMPLES)
+  find_program(ROCKDEM_BASH bash REQUIRED)
+  add_test(NAME examples.paper_ucs_resume
+    COMMAND ${ROCKDEM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/paper_ucs_resume.sh
+      $<TARGET_FILE:paper_ucs> ${CMAKE_CURRENT_BINARY_DIR}/examples/paper_ucs_resume)
+  set_tests_properties(examples.paper_ucs_resume PROPERTIES
+    TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS examples SKIP_RETURN_CODE 77)
+  if(ROCKDEM_SANITIZE)
+    set_property(TEST examples.paper_ucs_resume APPEND PROPERTY ENVIRONMENT
+      "UBSAN_OPTIONS=print_stacktrace=1")
+  endif()
+endif()

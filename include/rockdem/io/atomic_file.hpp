@@ -24,6 +24,34 @@ namespace rockdem::io {
 
 namespace detail {
 
+/// @brief `text` with every control character (and DEL) written as an escape (`\n`, `\t`,
+/// `\r`, `\xNN`) and backslashes doubled, for quoting input in a one-line message. Bytes >= 0x80
+/// pass through, so UTF-8 paths stay readable.
+inline std::string printable(std::string_view text) {
+  static constexpr char hex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\\') {
+      out += "\\\\";
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c < 0x20 || c == 0x7f) {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 [[noreturn]] inline void throw_errno(std::string_view verb, const std::filesystem::path& path,
                                      std::string_view step, int err) {
   // system_category().message is strerror_r underneath: safe from several threads at once.
@@ -120,15 +148,22 @@ inline void write_file_atomically(const std::filesystem::path& path, std::string
     detail::throw_errno("cannot write", path, "syncing its directory", errno);
 }
 
-/// @brief The whole content of `path`.
+/// @brief The whole content of `path`, which may hold at most `max_bytes` bytes.
 /// @throws io_error naming `path` and the system's error text when it is missing, unreadable or
-/// a directory.
-inline std::string read_file(const std::filesystem::path& path) {
+/// a directory, and when it holds more than `max_bytes` (then read no further than that, so that
+/// a device such as /dev/zero is refused rather than read forever).
+inline std::string read_file(const std::filesystem::path& path,
+                             std::size_t max_bytes = static_cast<std::size_t>(-1)) {
   detail::fd_guard in{detail::open_retrying(path.c_str(), O_RDONLY | O_CLOEXEC)};
   if (in.fd < 0) detail::throw_errno("cannot read", path, "", errno);
   struct stat info {};
   if (::fstat(in.fd, &info) != 0) detail::throw_errno("cannot read", path, "", errno);
   if (S_ISDIR(info.st_mode)) detail::throw_errno("cannot read", path, "", EISDIR);
+  const auto too_large = [&] {
+    throw io_error("cannot read " + path.string() + ": larger than " + std::to_string(max_bytes) +
+                   " bytes");
+  };
+  if (S_ISREG(info.st_mode) && static_cast<std::uintmax_t>(info.st_size) > max_bytes) too_large();
 
   // st_size is only a hint (pipes and /proc report 0, a file may grow while read): read to EOF.
   std::string out;
@@ -144,6 +179,7 @@ inline std::string read_file(const std::filesystem::path& path) {
     }
     if (n == 0) break;
     have += static_cast<std::size_t>(n);
+    if (have > max_bytes) too_large();
   }
   out.resize(have);
   return out;

@@ -224,6 +224,8 @@ struct scale {
   bool log = false;
   bool minor_grid = true;  // grid lines at minor ticks too (off for many decades: too busy)
   std::vector<tick> ticks;
+  // log_scale makes lo > 0 whenever log is set; cppcheck sees only the default lo = 0.
+  // cppcheck-suppress invalidFunctionArg
   double t(double v) const { return log ? std::log10(v) : v; }
   double frac(double v) const { return (t(v) - t(lo)) / (t(hi) - t(lo)); }
   bool contains(double v) const { return v >= lo && v <= hi && (!log || v > 0); }
@@ -656,7 +658,7 @@ inline std::string energy_label(double e, double reference) {
 /// solid), the axial stress in MPa upwards, the peak marked on both curves and its value (the
 /// UCS) in the legend. An empty curve gives the empty axes.
 inline std::string stress_strain_svg(const std::vector<measure::curve_point>& curve,
-                                     std::string title) {
+                                     const std::string& title) {
   using namespace detail::svg;
   const double W = 760, H = 540;
   std::string out;
@@ -742,7 +744,7 @@ inline std::string stress_strain_svg(const std::vector<measure::curve_point>& cu
 /// zero-energy crack still shows as a dot). With `x` and `r` the particles are drawn faintly
 /// behind the cracks (once, reused in both panels).
 inline std::string crack_map_svg(const std::vector<bond::crack>& cracks, double width,
-                                 double height, std::uint64_t split_step, std::string title,
+                                 double height, std::uint64_t split_step, const std::string& title,
                                  const std::vector<vec2>* x, const std::vector<double>* r) {
   using namespace detail::svg;
   require_positive("crack_map_svg width", width);
@@ -893,8 +895,9 @@ inline std::string crack_map_svg(const std::vector<bond::crack>& cracks, double 
 
 /// @brief crack_map_svg without the particles.
 inline std::string crack_map_svg(const std::vector<bond::crack>& cracks, double width,
-                                 double height, std::uint64_t split_step, std::string title) {
-  return crack_map_svg(cracks, width, height, split_step, std::move(title), nullptr, nullptr);
+                                 double height, std::uint64_t split_step,
+                                 const std::string& title) {
+  return crack_map_svg(cracks, width, height, split_step, title, nullptr, nullptr);
 }
 
 /// @brief Local stress-strain curves drawn like Fig 14: for each of the nine regions of Fig 13
@@ -905,7 +908,7 @@ inline std::string crack_map_svg(const std::vector<bond::crack>& cracks, double 
 /// grey dashed reference. `local[i]` belongs to `curve[i]`; the sizes must match.
 inline std::string local_strain_svg(const std::vector<measure::curve_point>& curve,
                                     const std::vector<std::array<double, 9>>& local,
-                                    std::string title) {
+                                    const std::string& title) {
   using namespace detail::svg;
   if (curve.size() != local.size())
     throw parameter_error("local_strain_svg: " + std::to_string(curve.size()) +
@@ -1024,8 +1027,8 @@ inline std::string local_strain_svg(const std::vector<measure::curve_point>& cur
     const double x0 = left_side ? a.x - 6 - lw : a.x + 6;
     double dy = 0;
     for (int attempt = 0; attempt < 17; ++attempt) {
-      const double d =
-          (attempt % 2 == 1 ? -1.0 : 1.0) * static_cast<double>((attempt + 1) / 2) * 0.75 * lh;
+      const int rung = (attempt + 1) / 2;  // 0, 1, 1, 2, 2, ...: alternately below and above
+      const double d = (attempt % 2 == 1 ? -1.0 : 1.0) * rung * 0.75 * lh;
       const box b{x0, a.y + d - lh / 2, x0 + lw, a.y + d + lh / 2};
       const bool inside = b.y0 >= f.top && b.y1 <= f.bottom();
       const bool free = std::none_of(placed.begin(), placed.end(), [&](const box& o) {

@@ -203,8 +203,8 @@ tension_test<M> make_tension_test(const specimen::packing& pk, double width, dou
     grip_depth = 3.0 * r_max;
   }
   if (!(2.0 * grip_depth < height))
-    detail::throw_range("grip_depth", grip_depth,
-                        "(0, height / 2) m: the grips must leave a free length");
+    rockdem::detail::throw_range("grip_depth", grip_depth,
+                                 "(0, height / 2) m: the grips must leave a free length");
 
   specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
   tension_test<M> t{make_simulation<M>(in, {}, law, cfg), {}};
@@ -216,7 +216,7 @@ tension_test<M> make_tension_test(const specimen::packing& pk, double width, dou
     if (x[i].y() < grip_depth) r.bottom_grip.push_back(static_cast<index_t>(i));
   }
   if (r.top_grip.empty() || r.bottom_grip.empty())
-    throw parameter_error("tension test: grip_depth " + detail::format_value(grip_depth) +
+    throw parameter_error("tension test: grip_depth " + rockdem::detail::format_value(grip_depth) +
                           " m leaves a grip without particles");
 
   std::vector<char> rigid(x.size(), 0);

@@ -79,8 +79,11 @@ void set_time_step(simulation<M>& sim, double dt) {
 /// (stress-free at its current length), the platens, the laws and settings. Every parameter is
 /// validated; a bad one raises parameter_error naming it, its value and the allowed range.
 template <class M>
-simulation<M> make_simulation(const specimen_input& in, std::vector<boundary::platen> walls,
-                              const laws<M>& law = {}, const settings& config = {}) {
+simulation<M> make_simulation(const specimen_input& in,
+                              // a sink, moved into st.walls (clang-tidy 14 misses the move)
+                              // NOLINTNEXTLINE(performance-unnecessary-value-param)
+                              std::vector<boundary::platen> walls, const laws<M>& law = {},
+                              const settings& config = {}) {
   law.bond.validate();
   law.contact.validate();
   law.damper.validate();
