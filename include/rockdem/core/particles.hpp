@@ -71,9 +71,10 @@ struct loads {
   }
   /// @brief Clear the loads of particles [begin, end).
   void zero(std::size_t begin, std::size_t end) {
-    std::fill(f.begin() + begin, f.begin() + end, vec2::Zero());
-    if constexpr (Rotational) std::fill(torque.begin() + begin, torque.begin() + end, 0.0);
-    if constexpr (Implicit) std::fill(block.begin() + begin, block.begin() + end, damping_block{});
+    const auto b = static_cast<std::ptrdiff_t>(begin), e = static_cast<std::ptrdiff_t>(end);
+    std::fill(f.begin() + b, f.begin() + e, vec2::Zero());
+    if constexpr (Rotational) std::fill(torque.begin() + b, torque.begin() + e, 0.0);
+    if constexpr (Implicit) std::fill(block.begin() + b, block.begin() + e, damping_block{});
   }
 
   /// @brief Apply a generalized force s * (g_t, g_r) to particle i.

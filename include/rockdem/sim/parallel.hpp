@@ -91,7 +91,7 @@ public:
       else
         busy_.wait(b, std::memory_order_acquire);
     }
-    for (auto& e : errors_)
+    for (const auto& e : errors_)
       if (e) {
         std::exception_ptr first = e;
         for (auto& x : errors_) x = nullptr;
@@ -100,7 +100,9 @@ public:
   }
 
 private:
-  static constexpr int spin_limit = 1 << 14;
+  // About 50 microseconds of spinning before sleeping: long enough to catch the next phase of a
+  // step on an idle machine, short enough not to starve a descheduled partner on a busy one.
+  static constexpr int spin_limit = 1 << 11;
 
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -173,14 +175,14 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
                     W&& weight) {
   const unsigned T = pool.size();
   if (T == 1) {
-    for (std::size_t c = color; c < plan.count; c += plan.colors) f(c);
+    for (std::size_t c = color; c < plan.count; c += chunk_plan::colors) f(c);
     return;
   }
   // Boundaries of equal cumulative weight (at most 64 chunks: 16 per colour).
   std::array<std::size_t, 64> chunks{};
   std::size_t m = 0;
   double total = 0;
-  for (std::size_t c = color; c < plan.count; c += plan.colors) {
+  for (std::size_t c = color; c < plan.count; c += chunk_plan::colors) {
     chunks[m++] = c;
     total += static_cast<double>(weight(c)) + 1.0;
   }

@@ -466,7 +466,7 @@ void pair_passes(simulation<M>& sim) {
   w.deferred_bonds.resize(plan.count);
   w.deferred_contacts.resize(plan.count);
   parallel::thread_pool& pool = w.pool.get(sim.config.threads);
-  for (std::size_t color = 0; color < plan.colors; ++color) {
+  for (std::size_t color = 0; color < parallel::chunk_plan::colors; ++color) {
     auto chunk = [&](std::size_t c) {
       const std::size_t lo = plan.begin(c), hi = plan.end(c), limit = plan.limit(c);
       if constexpr (Zero)
@@ -507,6 +507,8 @@ void pair_passes(simulation<M>& sim) {
       w.deferred_contacts[c].clear();
     }
   }
+  // The pairs of the bonds just broken touch: they become contacts (with fresh history) that act
+  // from the next step on (observe/energy_audit.hpp accounts for them as formed loaded).
   if (broke) drop_broken_bonds(sim);
   w.checked_step = st.step;
 }
