@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Reproduces Shimizu et al. (2010) with rockdem: builds the `reproduce` example (Release) and runs
+# it, which calibrates the model to Table 1 and writes docs/reproduction.md and
+# docs/img/repro-*.svg (the raw data go to out/reproduce/). Extra arguments are passed to
+# `reproduce` (`--particles 9457` for the paper's size; `--help` lists them all).
+#
+# The build directory is build/ (through scripts/build.sh, which installs missing Debian
+# packages first), or $ROCKDEM_BUILD_DIR when that is set (configured and built here, without
+# installing anything). $ROCKDEM_BUILD_JOBS sets the parallel build jobs (default 2).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+jobs=${ROCKDEM_BUILD_JOBS:-2}
+if [[ -n ${ROCKDEM_BUILD_DIR:-} ]]; then
+  build=$ROCKDEM_BUILD_DIR
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" --target reproduce -j"$jobs"
+else
+  build=build
+  bash scripts/build.sh --target reproduce
+fi
+
+mkdir -p out
+"$build/examples/reproduce" --out out/reproduce --docs docs "$@"
