@@ -1,6 +1,26 @@
 # One Google Benchmark executable per benchmarks/<name>.cpp: target benchmark.<name>, program
 # build/benchmarks/<name>. Each source provides its own main (BENCHMARK_MAIN()).
 # Skipped, with a message, when Google Benchmark is not installed.
+#
+# Plain programs (their own main, no Google Benchmark), built whether or not it is installed:
+# peer_work (the peers' common job, ../shared/peers) and accuracy_cost (the accuracy-cost study,
+# docs/accuracy-cost.md; it needs Boost's headers for the Odeint adapter).
+set(ROCKDEM_PLAIN_BENCHMARKS peer_work accuracy_cost)
+add_executable(benchmark.peer_work ${CMAKE_CURRENT_SOURCE_DIR}/peer_work.cpp)
+set_target_properties(benchmark.peer_work PROPERTIES OUTPUT_NAME peer_work)
+target_compile_definitions(benchmark.peer_work
+  PRIVATE ROCKDEM_PEERS_COMMON="${PROJECT_SOURCE_DIR}/../shared/peers/common")
+target_link_libraries(benchmark.peer_work PRIVATE rockdem::rockdem rockdem_warnings)
+find_package(Boost 1.70 QUIET)
+if(Boost_FOUND)
+  add_executable(benchmark.accuracy_cost ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_cost.cpp)
+  set_target_properties(benchmark.accuracy_cost PROPERTIES OUTPUT_NAME accuracy_cost)
+  target_link_libraries(benchmark.accuracy_cost PRIVATE rockdem::rockdem Boost::headers
+                                                         rockdem_warnings)
+else()
+  message(STATUS "rockdem: Boost not found; benchmarks/accuracy_cost is not built")
+endif()
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "rockdem: Google Benchmark not found; benchmarks are not built")
@@ -8,6 +28,9 @@ if(NOT benchmark_FOUND)
 endif()
 
 file(GLOB ROCKDEM_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(plain IN LISTS ROCKDEM_PLAIN_BENCHMARKS)
+  list(REMOVE_ITEM ROCKDEM_BENCHMARK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${plain}.cpp)
+endforeach()
 foreach(source IN LISTS ROCKDEM_BENCHMARK_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(benchmark.${name} ${source})

@@ -1001,6 +1001,89 @@ inline packing pack(const circle& shape, const packing_params& p) {
   return out;
 }
 
+namespace detail {
+
+/// @brief Renumber the particles: the new particle k is the old particle order[k] (a
+/// permutation of 0..n-1). Bonds follow their particles and stay i < j, sorted.
+inline void permute(packing& pk, const std::vector<index_t>& order) {
+  const std::size_t n = pk.r.size();
+  if (order.size() != n)
+    throw parameter_error("permute: the order has " + std::to_string(order.size()) +
+                          " entries for " + std::to_string(n) + " particles");
+  std::vector<index_t> new_index(n, static_cast<index_t>(n));
+  for (std::size_t k = 0; k < n; ++k) {
+    if (order[k] >= n || new_index[order[k]] != n)
+      throw parameter_error("permute: the order is not a permutation of 0.." +
+                            std::to_string(n - 1));
+    new_index[order[k]] = static_cast<index_t>(k);
+  }
+  const auto apply = [&](std::vector<double>& v) {
+    std::vector<double> w(n);
+    for (std::size_t k = 0; k < n; ++k) w[k] = v[order[k]];
+    v = std::move(w);
+  };
+  apply(pk.x);
+  apply(pk.y);
+  apply(pk.r);
+  for (auto& [i, j] : pk.bonds) {
+    i = new_index[i];
+    j = new_index[j];
+    if (i > j) std::swap(i, j);
+  }
+  std::sort(pk.bonds.begin(), pk.bonds.end());
+}
+
+/// @brief Position of cell (x, y) along the Hilbert curve filling a side x side grid (side a
+/// power of two).
+inline std::uint64_t hilbert_index(std::uint64_t side, std::uint64_t x, std::uint64_t y) {
+  std::uint64_t d = 0;
+  for (std::uint64_t s = side / 2; s > 0; s /= 2) {
+    const std::uint64_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+    d += s * s * ((3 * rx) ^ ry);
+    if (ry == 0) {  // rotate the quadrant
+      if (rx == 1) {
+        x = side - 1 - x;
+        y = side - 1 - y;
+      }
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
+}  // namespace detail
+
+/// @brief Renumber the particles along a Hilbert curve over cells of the mean diameter, so that
+/// particles close in space are close in memory (ties keep the packing's order). The packing
+/// itself is unchanged: the same disks and the same bonds, renumbered (bonds i < j, sorted).
+/// pack() numbers the disks in the order it places them (corners, edges, then the front moving
+/// inwards), which keeps neighbours within about one front length of each other; this order
+/// keeps most of them within a few cells' worth of particles.
+inline void sort_spatially(packing& pk) {
+  const std::size_t n = pk.r.size();
+  if (n < 2) return;
+  double rsum = 0;
+  for (double r : pk.r) rsum += r;
+  const double h = 2.0 * rsum / static_cast<double>(n);
+  const double x0 = *std::min_element(pk.x.begin(), pk.x.end());
+  const double y0 = *std::min_element(pk.y.begin(), pk.y.end());
+  const double x1 = *std::max_element(pk.x.begin(), pk.x.end());
+  const double y1 = *std::max_element(pk.y.begin(), pk.y.end());
+  const auto cells = static_cast<std::uint64_t>(std::max(x1 - x0, y1 - y0) / h) + 1;
+  std::uint64_t side = 1;
+  while (side < cells) side *= 2;
+  std::vector<std::pair<std::uint64_t, index_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto cx = std::min(side - 1, static_cast<std::uint64_t>((pk.x[i] - x0) / h));
+    const auto cy = std::min(side - 1, static_cast<std::uint64_t>((pk.y[i] - y0) / h));
+    key[i] = {detail::hilbert_index(side, cx, cy), static_cast<index_t>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<index_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = key[k].second;
+  detail::permute(pk, order);
+}
+
 /// @brief Porosity, coordination, fewest contacts and largest overlap of a packing.
 inline packing_stats stats(const packing& pk) {
   packing_stats s{};

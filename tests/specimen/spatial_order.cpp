@@ -1,0 +1,134 @@
+// Tests of the optional spatial ordering of a packing (specimen::sort_spatially, the size sweep's
+// remedy for cache misses, docs/performance.md): the Hilbert index on small grids (a bijection
+// whose consecutive cells are edge neighbours), renumbering keeps every disk and every bonded
+// pair (checked geometrically), bonds stay i < j and sorted, neighbours end up closer in memory,
+// and a non-permutation is refused.
+#include "rockdem/core/error.hpp"
+#include "rockdem/specimen/constructive_packing.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <set>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+namespace {
+
+using rockdem::index_t;
+using rockdem::specimen::packing;
+using rockdem::specimen::packing_params;
+using rockdem::specimen::rectangle;
+
+constexpr double mm = 1e-3;
+
+using disk = std::tuple<double, double, double>;
+using bond_geometry = std::array<double, 4>;  // the two centres, the lower (x, y) first
+
+std::vector<disk> disks(const packing& pk) {
+  std::vector<disk> d;
+  for (std::size_t i = 0; i < pk.r.size(); ++i) d.emplace_back(pk.x[i], pk.y[i], pk.r[i]);
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
+std::vector<bond_geometry> bonds(const packing& pk) {
+  std::vector<bond_geometry> b;
+  for (const auto& [i, j] : pk.bonds) {
+    std::pair<double, double> p{pk.x[i], pk.y[i]}, q{pk.x[j], pk.y[j]};
+    if (q < p) std::swap(p, q);
+    b.push_back({p.first, p.second, q.first, q.second});
+  }
+  std::sort(b.begin(), b.end());
+  return b;
+}
+
+/// The fraction of bonds whose disks are more than `window` places apart in memory.
+double far_fraction(const packing& pk, index_t window) {
+  double far = 0;
+  for (const auto& [i, j] : pk.bonds) far += j - i > window;
+  return far / static_cast<double>(pk.bonds.size());
+}
+
+}  // namespace
+
+TEST_CASE("hilbert_index: a bijection on the grid whose consecutive cells are edge neighbours") {
+  using rockdem::specimen::detail::hilbert_index;
+  // The order-1 curve by hand: (0,0), (0,1), (1,1), (1,0).
+  CHECK(hilbert_index(2, 0, 0) == 0);
+  CHECK(hilbert_index(2, 0, 1) == 1);
+  CHECK(hilbert_index(2, 1, 1) == 2);
+  CHECK(hilbert_index(2, 1, 0) == 3);
+  for (std::uint64_t side : {2u, 4u, 8u, 32u}) {
+    CAPTURE(side);
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> cell(side * side, {side, side});
+    for (std::uint64_t x = 0; x < side; ++x)
+      for (std::uint64_t y = 0; y < side; ++y) {
+        const std::uint64_t d = hilbert_index(side, x, y);
+        REQUIRE(d < side * side);
+        REQUIRE(cell[d].first == side);  // not seen before
+        cell[d] = {x, y};
+      }
+    for (std::size_t d = 1; d < cell.size(); ++d) {
+      const auto dx =
+          static_cast<long long>(cell[d].first) - static_cast<long long>(cell[d - 1].first);
+      const auto dy =
+          static_cast<long long>(cell[d].second) - static_cast<long long>(cell[d - 1].second);
+      CHECK(std::llabs(dx) + std::llabs(dy) == 1);
+    }
+  }
+}
+
+TEST_CASE("sort_spatially keeps the disks and the bonded pairs and brings neighbours closer") {
+  const packing_params p{0.3 * mm, 0.6 * mm, 3};
+  const packing original = rockdem::specimen::pack(rectangle{30 * mm, 40 * mm}, p);
+  packing sorted = original;
+  rockdem::specimen::sort_spatially(sorted);
+  REQUIRE(sorted.r.size() == original.r.size());
+  CHECK(sorted.bonds.size() == original.bonds.size());
+  CHECK(disks(sorted) == disks(original));
+  CHECK(bonds(sorted) == bonds(original));
+  CHECK(std::is_sorted(sorted.bonds.begin(), sorted.bonds.end()));
+  for (const auto& [i, j] : sorted.bonds) CHECK(i < j);
+  const auto s0 = rockdem::specimen::stats(original), s1 = rockdem::specimen::stats(sorted);
+  CHECK(s1.porosity == doctest::Approx(s0.porosity).epsilon(1e-12));  // summed in another order
+  CHECK(s1.min_contacts == s0.min_contacts);
+  CHECK(s1.max_overlap == s0.max_overlap);
+  // The advancing front numbers disks by distance from the boundary, so that neighbours within
+  // one layer are up to a layer's length apart; along the Hilbert curve most are a few apart.
+  for (index_t window : {8u, 16u, 32u, 64u})
+    MESSAGE("bonds joining disks more than ", window, " places apart: packing order ",
+            far_fraction(original, window), ", Hilbert order ", far_fraction(sorted, window), " (",
+            original.r.size(), " disks)");
+  CHECK(far_fraction(sorted, 32) < 0.5 * far_fraction(original, 32));
+  // Deterministic, and sorting again changes nothing.
+  packing twice = sorted;
+  rockdem::specimen::sort_spatially(twice);
+  CHECK(twice.x == sorted.x);
+  CHECK(twice.y == sorted.y);
+  CHECK(twice.bonds == sorted.bonds);
+}
+
+TEST_CASE("permute refuses an order that is not a permutation") {
+  packing pk = rockdem::specimen::pack(rectangle{10 * mm, 10 * mm}, {0.5 * mm, 1.0 * mm, 1});
+  const std::size_t n = pk.r.size();
+  std::vector<index_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<index_t>(n - 1 - k);
+  std::vector<index_t> repeated = order;
+  repeated[0] = repeated[1];
+  CHECK_THROWS_AS(rockdem::specimen::detail::permute(pk, repeated), rockdem::parameter_error);
+  CHECK_THROWS_AS(rockdem::specimen::detail::permute(pk, std::vector<index_t>(n - 1)),
+                  rockdem::parameter_error);
+  // Reversing twice is the identity.
+  const packing copy = pk;
+  rockdem::specimen::detail::permute(pk, order);
+  CHECK(pk.x.front() == copy.x.back());
+  rockdem::specimen::detail::permute(pk, order);
+  CHECK(pk.x == copy.x);
+  CHECK(pk.bonds == copy.bonds);
+}
