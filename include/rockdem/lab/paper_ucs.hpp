@@ -74,8 +74,8 @@ template <class Ar, class P>
   requires std::same_as<std::remove_const_t<P>, paper_parameters>
 void describe(Ar& ar, P& p) {
   auto& [particles, seed, width_mm, height_mm, youngs_GPa, poisson, tensile_MPa, shear_MPa, density,
-         friction, wall_youngs_GPa, wall_poisson, wall_friction, damping_ratio,
-         time_step_fraction, threads] = p;
+         friction, wall_youngs_GPa, wall_poisson, wall_friction, damping_ratio, time_step_fraction,
+         threads] = p;
   ar(particles, "particles");
   ar(seed, "seed");
   ar(width_mm, "width_mm");
