@@ -250,6 +250,8 @@ struct ucs_run {
   double max_velocity = 0;       ///< radial control: the platen speed limit of this run, m/s
   double impact_ucs = NAN;       ///< the peak of a first run that was an impact (see run_ucs)
   double impact_velocity = NAN;  ///< its platen speed at the peak, m/s
+  bool lost = false;             ///< the peak was reached with the platen at its speed limit
+  double ucs_controlled = NAN;   ///< then: the highest stress before the platen got there, Pa
   double E() const { return res.elastic ? res.elastic->youngs_modulus : NAN; }
   double nu() const { return res.elastic ? res.elastic->poissons_ratio : NAN; }
   std::uint64_t peak_step() const { return curve[res.peak].step; }
@@ -304,7 +306,20 @@ ucs_run run_ucs(const lab::paper_parameters& p, const std::string& control, doub
     again.impact_ucs = u.res.ucs;
     again.impact_velocity = v;
     again.wall += u.wall;
-    return again;
+    u = std::move(again);
+  }
+  // Still at the limit at the peak: the control was lost, the peak is an impact.
+  const auto at_limit = [&](const measure::curve_point& q) {
+    return control == "radial" && q.platen_velocity >= 0.99 * u.max_velocity;
+  };
+  if (at_limit(u.curve[u.res.peak])) {
+    u.lost = true;
+    double best = 0;
+    for (const auto& q : u.curve) {
+      if (at_limit(q)) break;
+      best = std::max(best, q.axial_stress);
+    }
+    u.ucs_controlled = best;
   }
   return u;
 }
@@ -416,11 +431,19 @@ std::string convergence_svg(const lab::calibration_result& r, const lab::calibra
 
 // ---- the document -------------------------------------------------------------------------------
 
-std::string class_name(const ucs_run& u) { return u.class_II() ? "Class II" : "Class I"; }
+std::string class_name(const ucs_run& u) {
+  return u.lost ? "control lost" : u.class_II() ? "Class II" : "Class I";
+}
+/// The UCS of a run in MPa; for a run whose control was lost, the highest stress before and the
+/// impact peak.
+std::string ucs_cell(const ucs_run& u) {
+  return u.lost ? f(u.ucs_controlled / 1e6, 2) + " (then an impact: " + f(u.res.ucs / 1e6, 1) + ")"
+                : f(u.res.ucs / 1e6, 2);
+}
 
 std::string band_text(const band_measure& b) {
-  return f(b.fraction, 2) + " at " + f(b.angle_deg, 0) + "° (" + (b.band() ? "a band" : "no band") +
-         ") | " + f(b.two_bands, 2);
+  return f(b.fraction, 3) + " at " + f(b.angle_deg, 0) + "° (" + (b.band() ? "a band" : "no band") +
+         ") | " + f(b.two_bands, 3);
 }
 
 /// Recorded points after the peak with the stress between 95% and 50% of the peak.
@@ -507,8 +530,7 @@ std::string document(const parameters& p, const results& r, const std::string& c
     << "|---|---|---|---|---|---|---|---|\n"
     << "| UCS (MPa) | " << f(L.ucs, 2) << " | " << f(T3.ucs_axial, 2) << " | "
     << f(T3.ucs_radial, 2) << " | " << f(r.t2_axial.res.ucs / 1e6, 2) << " | "
-    << f(r.t2_radial.res.ucs / 1e6, 2) << " | " << f(a.res.ucs / 1e6, 2) << " | "
-    << f(b.res.ucs / 1e6, 2) << " |\n"
+    << ucs_cell(r.t2_radial) << " | " << f(a.res.ucs / 1e6, 2) << " | " << ucs_cell(b) << " |\n"
     << "| E (GPa) | " << f(L.E, 2) << " | " << f(T3.E_axial, 2) << " | " << f(T3.E_radial, 2)
     << " | " << f(r.t2_axial.E() / 1e9, 2) << " | " << f(r.t2_radial.E() / 1e9, 2) << " | "
     << f(a.E() / 1e9, 2) << " | " << f(b.E() / 1e9, 2) << " |\n"
@@ -632,7 +654,14 @@ std::string document(const parameters& p, const results& r, const std::string& c
         << " the tensile strength goes from " << f(lo.tensile / 1e6, 2) << " to "
         << f(hi.tensile / 1e6, 2) << " MPa (x" << f(hi.tensile / lo.tensile, 1) << ").";
     }
-    d << "\n\n";
+    std::size_t axial_I = a.class_II() ? 0 : 1, radial_II = b.class_II() && !b.lost ? 1 : 0;
+    for (const auto& c : r.cases) {
+      axial_I += !c.axial.class_II();
+      radial_II += c.radial.class_II() && !c.radial.lost;
+    }
+    d << " Of the " << r.cases.size() + 1 << " cases here, " << axial_I
+      << " are Class I under axial control and " << radial_II
+      << " Class II under radial control.\n\n";
   }
 
   // --- figures
@@ -696,7 +725,12 @@ std::string document(const parameters& p, const results& r, const std::string& c
         << f(u->impact_velocity, 1) << " m/s and the stress peaked at " << f(u->impact_ucs / 1e6, 1)
         << " MPa, a dynamic impact; the run above is the same test "
         << "with the limit at " << f(impact_speed, 0) << " m/s (peak " << f(u->res.ucs / 1e6, 1)
-        << " MPa, " << class_name(*u) << ").\n";
+        << " MPa"
+        << (u->lost ? ", again reached with the platen at the limit: the control was lost; "
+                      "the highest stress before was " +
+                          f(u->ucs_controlled / 1e6, 1) + " MPa"
+                    : ", " + class_name(*u))
+        << ").\n";
     }
   if (impacts) d << "\n";
 
@@ -814,8 +848,31 @@ std::string document(const parameters& p, const results& r, const std::string& c
        "paper: 20,000 of its own, smaller, steps); under it the calibrated model's "
     << (follows ? "pre-peak curve follows the axial one" : "peak differs from the axial one")
     << " (UCS " << pct(b.res.ucs, a.res.ucs, 1) << ", E " << pct(b.E(), a.E(), 1) << "; paper "
-    << pct(T3.ucs_radial, T3.ucs_axial, 1) << ", " << pct(T3.E_radial, T3.E_axial, 1) << ").\n"
-    << "- **Shear bands.** Under axial control the post-peak crack energy "
+    << pct(T3.ucs_radial, T3.ucs_axial, 1) << ", " << pct(T3.E_radial, T3.E_axial, 1) << ").";
+  {
+    std::size_t jumps = 0, lost = 0;
+    std::string followed;
+    for (const auto& [name, u] : radial_runs) {
+      if (u->lost) {
+        ++lost;
+        continue;
+      }
+      if (path_points(*u) == 0)
+        ++jumps;
+      else
+        followed += (followed.empty() ? "" : ", ") + name;
+    }
+    d << " Of " << radial_runs.size() << " radial-control runs, " << jumps
+      << " fell from the peak to below half of it between two recorded points (200 steps), "
+         "faster than the control can follow, "
+      << lost << " lost control (an impact at the platen speed limit), and the rest ("
+      << (followed.empty() ? std::string("none") : followed)
+      << ") followed a post-peak path; the paper's Fig 9b and 11b fall gradually. The radial "
+         "control is the paper's, but its interval is shorter (1,000 steps) and the radial "
+         "strain rate (0.1 /s) far above the laboratory's, which the paper does not give for its "
+         "model either.\n";
+  }
+  d << "- **Shear bands.** Under axial control the post-peak crack energy "
     << (a.band.band() ? "concentrates in a band" : "does not concentrate in one band") << " ("
     << f(a.band.fraction, 2) << " of it in the best band, " << f(a.band.uniform_fraction, 2)
     << " for an even spread, " << f(a.band.two_bands, 2) << " in two bands); under radial control "
