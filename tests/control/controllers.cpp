@@ -371,6 +371,36 @@ TEST_CASE(
   check_same_state(t.sim.st, fresh.st);
 }
 
+TEST_CASE("rollback: the platen never advances faster than max_advance_velocity") {
+  // A target far beyond reach (a radial strain rate of 100 /s needs the platen at about
+  // 100 * H / nu = 48 m/s): every trial asks for more, and the limit on the advance, not the
+  // symmetric max_velocity, is what holds it. Backing off keeps the full max_velocity.
+  test_type t = make_test();
+  control::rollback<> c;
+  c.rate = 100.0;
+  c.interval = 400;
+  c.tolerance = 0.05;
+  c.max_reruns = 4;
+  c.accept_best = false;
+  c.max_velocity = 10.0;
+  c.max_advance_velocity = 0.2;
+  std::vector<double> trials;
+  c.on_trial = [&](double, int, double v, double) { trials.push_back(v); };
+  c.start(t.sim, t.rig);
+  std::string message;
+  try {
+    c.advance(t.sim, t.rig);
+  } catch (const control::control_error& e) {
+    message = e.what();
+  }
+  REQUIRE(!trials.empty());
+  const double fastest = *std::max_element(trials.begin(), trials.end());
+  CHECK(fastest == 0.2);  // the secant asked for more and was held at the limit
+  CHECK(*std::min_element(trials.begin(), trials.end()) >= -10.0);
+  CAPTURE(message);
+  CHECK(names(message, "[-10, 0.2] m/s"));
+}
+
 TEST_CASE("controllers refuse bad parameters, naming them") {
   {
     control::axial_strain a;
@@ -407,6 +437,10 @@ TEST_CASE("controllers refuse bad parameters, naming them") {
     r.max_velocity = -1;
     m = start_error(r);
     CHECK(names(m, "rollback_max_velocity"));
+    r = {};
+    r.max_advance_velocity = 0;
+    m = start_error(r);
+    CHECK(names(m, "rollback_max_advance_velocity"));
     r = {};
     r.initial_velocity = 0;
     m = start_error(r);

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -39,8 +40,13 @@ struct rollback {
   /// intervals have been accepted out of tolerance.
   bool accept_best = true;
   std::uint64_t max_misses = 50;
-  std::uint64_t misses = 0;        ///< intervals accepted out of tolerance
-  double max_velocity = 0.5;       ///< m/s, both directions
+  std::uint64_t misses = 0;   ///< intervals accepted out of tolerance
+  double max_velocity = 0.5;  ///< m/s, both directions
+  /// @brief m/s, the limit when the platen advances (compresses); the lower of it and
+  /// max_velocity applies. The secant search can ask for a fast advance where the feedback
+  /// hardly answers within the interval (at the peak, in intervals halved to shorter than a
+  /// stress wave's transit of the specimen); backing off after the peak is what needs speed.
+  double max_advance_velocity = std::numeric_limits<double>::infinity();
   double initial_velocity = 0.05;  ///< m/s, the first interval's first trial
 
   double y0 = 0, t0 = 0, velocity = 0, response = 0;  // response: dy per metre of platen travel
@@ -52,6 +58,8 @@ struct rollback {
     require_positive("rollback_rate", rate);
     require_positive("rollback_tolerance", tolerance);
     require_positive("rollback_max_velocity", max_velocity);
+    if (!(max_advance_velocity > 0.0))  // infinity allowed: no limit beyond max_velocity
+      detail::throw_range("rollback_max_advance_velocity", max_advance_velocity, "(0, inf]");
     require_positive("rollback_initial_velocity", initial_velocity);
     if (interval == 0) throw parameter_error("rollback interval = 0 steps; allowed range [1, inf)");
     if (max_reruns < 1)
@@ -87,7 +95,7 @@ struct rollback {
       }
       if (last) {
         std::ostringstream m;
-        m << "rollback control: no platen rate in [-" << max_velocity << ", " << max_velocity
+        m << "rollback control: no platen rate in [-" << max_velocity << ", " << advance_limit()
           << "] m/s keeps the feedback within " << tolerance * 100 << "% at t = " << s.st.time
           << " s, even over " << len << " steps (" << max_reruns << " trials each)";
         if (accept_best)
@@ -124,6 +132,8 @@ struct rollback {
   }
 
 private:
+  double advance_limit() const { return std::min(max_velocity, max_advance_velocity); }
+
   std::uint64_t current_ = 0;  ///< length of the next interval, steps (0: `interval`)
 
   template <class Sim, class Rig>
@@ -136,7 +146,7 @@ private:
     const double scale = std::max(std::abs(goal), rate * T);
     double v = velocity;
     if (response > 0)
-      v = std::clamp((goal - y_start) / (response * T), -max_velocity, max_velocity);
+      v = std::clamp((goal - y_start) / (response * T), -max_velocity, advance_limit());
     double v_prev = 0, f_prev = 0;
     bool have_prev = false;
     double best_v = v, best_f = INFINITY;
@@ -180,7 +190,7 @@ private:
       v_prev = v;
       f_prev = f;
       have_prev = true;
-      v = std::clamp(next, -max_velocity, max_velocity);
+      v = std::clamp(next, -max_velocity, advance_limit());
     }
   }
 };

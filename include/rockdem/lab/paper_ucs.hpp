@@ -35,6 +35,9 @@ struct loading_options {
   std::int64_t interval = 1000;     ///< steps between rate revisions (paper: 20000)
   double tolerance = 0.05;          ///< rollback tolerance (paper: 5%)
   double max_velocity = 10.0;       ///< m/s, both directions (3 m/s let a seed run away)
+  /// @brief m/s, rollback: the platen's advance (at 10 m/s, 1000 disks were crushed at the
+  /// peak, UCS 479 MPa; at 1-3 m/s they gave Class II at 306-307 MPa)
+  double max_advance_velocity = 1.0;
   double servo_time = 5e-4;         ///< s, servo response time tau
   double okubo_alpha = 0.5;         ///< with E = 100 GPa (alpha >= 0.7 runs away pre-peak)
   double ae_rate = 2000;            ///< J/m/s, AE-rate control
@@ -55,6 +58,8 @@ struct loading_options {
         .integer("interval", interval, 1, 100'000'000, "steps between platen-rate revisions")
         .real("tolerance", tolerance, 0, 1, "rollback tolerance on the radial strain", true)
         .real("max_velocity", max_velocity, 0, 1000, "platen speed limit, m/s", true)
+        .real("max_advance_velocity", max_advance_velocity, 0, 1000,
+              "radial control (rollback): platen speed limit when compressing, m/s", true)
         .real("servo_time", servo_time, 0, 1, "servo response time, s", true)
         .real("okubo_alpha", okubo_alpha, 0, 10, "Okubo's alpha")
         .real("ae_rate", ae_rate, 0, 1e6, "target AE energy rate, J/m/s", true)
@@ -99,14 +104,15 @@ template <class Ar, class L>
   requires std::same_as<std::remove_const_t<L>, loading_options>
 void describe(Ar& ar, L& l) {
   auto& [control, platen_velocity, radial_strain_rate, interval, tolerance, max_velocity,
-         servo_time, okubo_alpha, ae_rate, record_every, stop_fraction, max_axial_strain,
-         energy_audit] = l;
+         max_advance_velocity, servo_time, okubo_alpha, ae_rate, record_every, stop_fraction,
+         max_axial_strain, energy_audit] = l;
   ar(control, "control");
   ar(platen_velocity, "platen_velocity");
   ar(radial_strain_rate, "radial_strain_rate");
   ar(interval, "interval");
   ar(tolerance, "tolerance");
   ar(max_velocity, "max_velocity");
+  ar(max_advance_velocity, "max_advance_velocity");
   ar(servo_time, "servo_time");
   ar(okubo_alpha, "okubo_alpha");
   ar(ae_rate, "ae_rate");
@@ -326,6 +332,7 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       c.interval = static_cast<std::uint64_t>(l.interval);
       c.tolerance = l.tolerance;
       c.max_velocity = l.max_velocity;
+      c.max_advance_velocity = l.max_advance_velocity;
       c.initial_velocity = l.radial_strain_rate * H / nu;
       try {
         out.why = drive(c);
