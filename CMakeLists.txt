@@ -19,6 +19,11 @@ option(ROCKDEM_BUILD_TESTS "Build the rockdem tests" ${PROJECT_IS_TOP_LEVEL})
 option(ROCKDEM_BUILD_EXAMPLES "Build the rockdem examples" ${PROJECT_IS_TOP_LEVEL})
 option(ROCKDEM_BUILD_BENCHMARKS "Build the rockdem benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(ROCKDEM_SANITIZE "Build rockdem's tests and examples with ASan and UBSan" OFF)
+# Off by default so that every build gives the published numbers bit for bit: with it, GCC
+# contracts a*b + c into fused multiply-adds, which changes the last bits of every result (and
+# so, the failure of a bonded specimen being chaotic, its crack path); the step is about 1.25x
+# faster on the paper's specimen (docs/performance.md).
+option(ROCKDEM_NATIVE "Compile rockdem's own tests, examples and benchmarks with -march=native" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -54,11 +59,16 @@ install(FILES
 
 # --- our own targets: tests, examples, benchmarks -------------------------------------------------
 if(ROCKDEM_BUILD_TESTS OR ROCKDEM_BUILD_EXAMPLES OR ROCKDEM_BUILD_BENCHMARKS)
-  # Warnings for rockdem's own executables only (never exported, never on users).
+  # Warnings (and ROCKDEM_NATIVE's -march=native) for rockdem's own executables only (never
+  # exported, never on users).
   add_library(rockdem_warnings INTERFACE)
   target_compile_options(rockdem_warnings INTERFACE
     $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic>
     $<$<CXX_COMPILER_ID:MSVC>:/W4>)
+  if(ROCKDEM_NATIVE)
+    target_compile_options(rockdem_warnings INTERFACE
+      $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-march=native>)
+  endif()
 
   # ASan + UBSan for tests and examples when ROCKDEM_SANITIZE is on; empty otherwise.
   add_library(rockdem_sanitizers INTERFACE)
