@@ -165,6 +165,7 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, o.wall_seconds, test.rig.rerun_steps);
   j.key("stop_reason").value(o.control_failure.empty() ? lab::to_string(o.why) : "control_failure");
   if (!o.control_failure.empty()) j.key("control_failure").value(o.control_failure);
+  j.key("interval_steps").value(o.interval);  // --interval, or the automatic choice for 0
   j.key("control_intervals").value(test.rig.intervals);
   j.key("rerun_intervals").value(test.rig.reruns);
   j.key("rerun_steps").value(test.rig.rerun_steps);

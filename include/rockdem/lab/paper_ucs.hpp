@@ -32,9 +32,10 @@ struct loading_options {
   std::string control = "radial";   ///< axial | radial | servo | okubo | ae
   double platen_velocity = 0.1;     ///< m/s, axial control
   double radial_strain_rate = 0.1;  ///< 1/s, radial controls
-  std::int64_t interval = 1000;     ///< steps between rate revisions (paper: 20000)
-  double tolerance = 0.05;          ///< rollback tolerance (paper: 5%)
-  double max_velocity = 10.0;       ///< m/s, both directions (3 m/s let a seed run away)
+  /// @brief Steps between rate revisions (paper: 20000); 0: automatic, see rollback_interval().
+  std::int64_t interval = 0;
+  double tolerance = 0.05;     ///< rollback tolerance (paper: 5%)
+  double max_velocity = 10.0;  ///< m/s, both directions (3 m/s let a seed run away)
   /// @brief m/s, rollback: the platen's advance (at 10 m/s, 1000 disks were crushed at the
   /// peak, UCS 479 MPa; at 1-3 m/s they gave Class II at 306-307 MPa)
   double max_advance_velocity = 1.0;
@@ -55,7 +56,9 @@ struct loading_options {
     o.real("platen_velocity", platen_velocity, 0, 100, "axial control platen speed, m/s", true)
         .real("radial_strain_rate", radial_strain_rate, 0, 1e3, "target radial strain rate, 1/s",
               true)
-        .integer("interval", interval, 1, 100'000'000, "steps between platen-rate revisions")
+        .integer("interval", interval, 0, 100'000'000,
+                 "steps between platen-rate revisions (0: the larger of 1000 and four P-wave "
+                 "transits of the specimen height, sqrt(E_p / density))")
         .real("tolerance", tolerance, 0, 1, "rollback tolerance on the radial strain", true)
         .real("max_velocity", max_velocity, 0, 1000, "platen speed limit, m/s", true)
         .real("max_advance_velocity", max_advance_velocity, 0, 1000,
@@ -219,6 +222,7 @@ struct ucs_outcome {
   packed_specimen specimen;
   compression_test<paper_model> test;
   stop_reason why = stop_reason::max_steps;
+  std::uint64_t interval = 0;           ///< steps between rate revisions, as used
   std::string control_failure;          ///< empty unless the controller gave up
   double tracking_error = 0;            ///< largest feedback error the controller accepted
   double wall_seconds = 0;              ///< of the whole run, the part before a resume included
@@ -227,6 +231,23 @@ struct ucs_outcome {
   /// With loading_options::energy_audit: the balance since the start (or the resumed step).
   std::optional<observe::energy_audit_report> energy_audit;
 };
+
+/// @brief The interval of the radial controls: `l.interval`, or when that is 0 the larger of
+/// 1000 steps and the time a P wave (speed sqrt(E_p / density)) takes to cross the specimen
+/// height four times, rounded up to a multiple of 500 steps. Within a shorter interval the radial
+/// strain answers a change of the platen rate only in part, and near the peak the rollback's secant
+/// search then overshoots: at the paper's size (9457 disks, dt 41 ns) 1000 steps are 2.1 transits,
+/// and the run came out Class I (UCS 332 MPa) where 2000 steps gave Class II (301.6 MPa). Below
+/// about 4,000 disks the rule gives 1000 steps, the value every figure at 1,000-2,000 disks in the
+/// docs was made with.
+inline std::uint64_t rollback_interval(const loading_options& l, const paper_parameters& p,
+                                       double height, double dt) {
+  if (l.interval > 0) return static_cast<std::uint64_t>(l.interval);
+  const double c = std::sqrt(p.youngs_GPa * 1e9 / p.density);
+  const double transits = 4.0 * height / c / dt;
+  const auto n = static_cast<std::uint64_t>(std::ceil(transits / 500.0)) * 500;
+  return std::max<std::uint64_t>(1000, n);
+}
 
 /// @brief Macroscopic results read off the curve.
 struct ucs_results {
@@ -271,13 +292,14 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
   auto test = make_compression_test<paper_model>(pk.packing, so.width, so.height, p.make_laws(),
                                                  p.make_settings(), p.make_platen(),
                                                  static_cast<std::uint64_t>(l.record_every), local);
-  ucs_outcome out{std::move(pk), std::move(test), {}, {}, 0, 0, 0, 0, {}};
+  ucs_outcome out{std::move(pk), std::move(test), {}, 0, {}, 0, 0, 0, 0, {}};
   auto& t = out.test;
   stop_options stop;
   stop.post_peak_fraction = l.stop_fraction;
   stop.max_axial_strain = l.max_axial_strain;
   const double H = so.height;
   const double nu = 0.3;  // a typical rock Poisson's ratio: only scales the first guesses and gains
+  out.interval = rollback_interval(l, p, H, t.sim.dt);
   const auto t0 = std::chrono::steady_clock::now();
   const auto wall = [&] {
     return wall_before +
@@ -324,12 +346,12 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
     if (l.control == "axial") {
       control::axial_strain c;
       c.velocity = l.platen_velocity;
-      c.interval = static_cast<std::uint64_t>(l.interval);
+      c.interval = out.interval = l.interval > 0 ? static_cast<std::uint64_t>(l.interval) : 1000;
       out.why = drive(c);
     } else if (l.control == "radial") {
       control::rollback<> c;
       c.rate = l.radial_strain_rate;
-      c.interval = static_cast<std::uint64_t>(l.interval);
+      c.interval = out.interval;
       c.tolerance = l.tolerance;
       c.max_velocity = l.max_velocity;
       c.max_advance_velocity = l.max_advance_velocity;
