@@ -265,8 +265,8 @@ outcome run_ucs(const setting& s) {
       c.interval = static_cast<std::uint64_t>(s.interval);
       c.tolerance = s.tolerance;
       c.max_velocity = 10.0;
-      c.max_advance_velocity = lab::loading_options{}.max_advance_velocity;
       c.initial_velocity = s.radial_rate * H / nu_guess;
+      c.max_advance_velocity = 5.0 * c.initial_velocity;  // paper_ucs's default
       why = lab::run_compression(test, c, stop, none);
     } else {
       control::servo<control::radial_strain> c;  // as lab::run_paper_ucs

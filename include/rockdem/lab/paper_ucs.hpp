@@ -36,9 +36,12 @@ struct loading_options {
   std::int64_t interval = 0;
   double tolerance = 0.05;     ///< rollback tolerance (paper: 5%)
   double max_velocity = 10.0;  ///< m/s, both directions (3 m/s let a seed run away)
-  /// @brief m/s, rollback: the platen's advance (at 10 m/s, 1000 disks were crushed at the
-  /// peak, UCS 479 MPa; at 1-3 m/s they gave Class II at 306-307 MPa)
-  double max_advance_velocity = 1.0;
+  /// @brief m/s, rollback: the limit on the platen's advance; 0: five times the platen speed
+  /// that gives the target radial strain rate at nu = 0.3 (0.24 m/s at 0.1 /s). On 1,000 disks a
+  /// single 10 m/s limit let the secant search crush the specimen at the peak (UCS 479 MPa,
+  /// Class I); an advance limit of 1 m/s still left spikes that raised the UCS by 7% (331 MPa,
+  /// and Class I at 2% tolerance), 0.25 m/s gave Class II at 308-314 MPa in the same runs.
+  double max_advance_velocity = 0;
   double servo_time = 5e-4;         ///< s, servo response time tau
   double okubo_alpha = 0.5;         ///< with E = 100 GPa (alpha >= 0.7 runs away pre-peak)
   double ae_rate = 2000;            ///< J/m/s, AE-rate control
@@ -62,7 +65,8 @@ struct loading_options {
         .real("tolerance", tolerance, 0, 1, "rollback tolerance on the radial strain", true)
         .real("max_velocity", max_velocity, 0, 1000, "platen speed limit, m/s", true)
         .real("max_advance_velocity", max_advance_velocity, 0, 1000,
-              "radial control (rollback): platen speed limit when compressing, m/s", true)
+              "radial control (rollback): platen speed limit when compressing, m/s (0: five "
+              "times radial_strain_rate x height / 0.3)")
         .real("servo_time", servo_time, 0, 1, "servo response time, s", true)
         .real("okubo_alpha", okubo_alpha, 0, 10, "Okubo's alpha")
         .real("ae_rate", ae_rate, 0, 1e6, "target AE energy rate, J/m/s", true)
@@ -354,8 +358,9 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       c.interval = out.interval;
       c.tolerance = l.tolerance;
       c.max_velocity = l.max_velocity;
-      c.max_advance_velocity = l.max_advance_velocity;
       c.initial_velocity = l.radial_strain_rate * H / nu;
+      c.max_advance_velocity =
+          l.max_advance_velocity > 0 ? l.max_advance_velocity : 5.0 * c.initial_velocity;
       try {
         out.why = drive(c);
       } catch (...) {
