@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -53,7 +54,7 @@ inline chunk_plan plan_chunks(std::size_t n) {
 
 /// @brief A fixed team of threads: `run(job)` calls job(t) for t in [0, size()), t = 0 on the
 /// calling thread, and returns when all have finished. An exception thrown by a job is rethrown
-/// by `run` (the one of the lowest t). Workers spin briefly, then sleep on a futex.
+/// by `run` (the one of the lowest t). Idle threads spin for spin_time, then sleep on a futex.
 class thread_pool {
 public:
   explicit thread_pool(unsigned threads) : n_(std::max(1u, threads)), errors_(n_) {
@@ -83,14 +84,9 @@ public:
     generation_.fetch_add(1, std::memory_order_release);
     generation_.notify_all();
     guarded(0);
-    for (int spin = 0;; ++spin) {
-      const unsigned b = busy_.load(std::memory_order_acquire);
-      if (b == 0) break;
-      if (spin < spin_limit)
-        pause();
-      else
+    if (!spin([this] { return busy_.load(std::memory_order_acquire) == 0; }))
+      for (unsigned b; (b = busy_.load(std::memory_order_acquire)) != 0;)
         busy_.wait(b, std::memory_order_acquire);
-    }
     for (const auto& e : errors_)
       if (e) {
         std::exception_ptr first = e;
@@ -100,14 +96,30 @@ public:
   }
 
 private:
-  // About 50 microseconds of spinning before sleeping: long enough to catch the next phase of a
-  // step on an idle machine, short enough not to starve a descheduled partner on a busy one.
-  static constexpr int spin_limit = 1 << 11;
+  // How long an idle thread spins before it sleeps on a futex: longer than the serial work
+  // between two phases of a step (the platen pass: about 15 us on the paper's specimen), so that
+  // the threads do not sleep within a step, short enough not to hold a core long from other jobs.
+  // Measured by the clock: a pause instruction lasts from about 3 to 40 ns depending on the
+  // processor (24.5 ns on the Zen 5 here), so a count of them is no measure of time.
+  static constexpr std::chrono::microseconds spin_time{200};
 
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
+  }
+
+  /// @brief Spin until ready() or spin_time has passed; returns ready().
+  template <class Ready>
+  static bool spin(Ready&& ready) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (;;) {
+      for (int k = 0; k < 64; ++k) {
+        if (ready()) return true;
+        pause();
+      }
+      if (std::chrono::steady_clock::now() - t0 > spin_time) return ready();
+    }
   }
 
   void guarded(unsigned t) {
@@ -121,17 +133,10 @@ private:
   void work(unsigned t) {
     std::uint64_t seen = 0;
     for (;;) {
-      for (int spin = 0;; ++spin) {
-        const std::uint64_t g = generation_.load(std::memory_order_acquire);
-        if (g != seen) {
-          seen = g;
-          break;
-        }
-        if (spin < spin_limit)
-          pause();
-        else
+      if (!spin([&] { return generation_.load(std::memory_order_acquire) != seen; }))
+        for (std::uint64_t g; (g = generation_.load(std::memory_order_acquire)) == seen;)
           generation_.wait(g, std::memory_order_acquire);
-      }
+      seen = generation_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_relaxed)) return;
       guarded(t);
       if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) busy_.notify_one();
