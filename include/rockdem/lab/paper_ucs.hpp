@@ -242,7 +242,7 @@ struct ucs_outcome {
 /// strain answers a change of the platen rate only in part, and near the peak the rollback's secant
 /// search then overshoots: at the paper's size (9457 disks, dt 41 ns) 1000 steps are 2.1 transits,
 /// and the run came out Class I (UCS 332 MPa) where 2000 steps gave Class II (301.6 MPa). Below
-/// about 4,000 disks the rule gives 1000 steps, the value every figure at 1,000-2,000 disks in the
+/// about 2,600 disks the rule gives 1000 steps, the value every figure at 1,000-2,000 disks in the
 /// docs was made with.
 inline std::uint64_t rollback_interval(const loading_options& l, const paper_parameters& p,
                                        double height, double dt) {
