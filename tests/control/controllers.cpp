@@ -55,6 +55,7 @@
 #include <rockdem/control/feedback.hpp>
 #include <rockdem/control/rollback.hpp>
 #include <rockdem/control/servo.hpp>
+#include <rockdem/lab/paper_ucs.hpp>
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
 
@@ -399,6 +400,20 @@ TEST_CASE("rollback: the platen never advances faster than max_advance_velocity"
   CHECK(*std::min_element(trials.begin(), trials.end()) >= -10.0);
   CAPTURE(message);
   CHECK(names(message, "[-10, 0.2] m/s"));
+}
+
+TEST_CASE("paper_ucs: the automatic interval is four P-wave transits, at least 1000 steps") {
+  // By hand: c = sqrt(E_p / rho) = sqrt(146e9 / 2742) = 7296.9 m/s, 4 H / c = 78.39 us.
+  const lab::paper_parameters p;  // Table 2
+  lab::loading_options l;         // interval 0: automatic
+  REQUIRE(l.interval == 0);
+  const double four_transits = 4 * 0.143 / std::sqrt(146e9 / 2742.0);
+  CHECK(four_transits == doctest::Approx(78.39e-6).epsilon(1e-4));
+  CHECK(lab::rollback_interval(l, p, 0.143, 9e-8) == 1000);       // 871 steps: the floor
+  CHECK(lab::rollback_interval(l, p, 0.143, 4.1117e-8) == 2000);  // 1906.5 (the paper's size)
+  CHECK(lab::rollback_interval(l, p, 0.143, 2e-8) == 4000);       // 3919.6, up to 500s
+  l.interval = 1234;
+  CHECK(lab::rollback_interval(l, p, 0.143, 2e-8) == 1234);  // given: taken as it is
 }
 
 TEST_CASE("controllers refuse bad parameters, naming them") {
