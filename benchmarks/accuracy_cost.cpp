@@ -266,7 +266,7 @@ outcome run_ucs(const setting& s) {
       c.tolerance = s.tolerance;
       c.max_velocity = 10.0;
       c.initial_velocity = s.radial_rate * H / nu_guess;
-      c.max_advance_velocity = 5.0 * c.initial_velocity;  // paper_ucs's default
+      c.max_advance_velocity = lab::advance_limit(lab::loading_options{}, c.initial_velocity);
       why = lab::run_compression(test, c, stop, none);
     } else {
       control::servo<control::radial_strain> c;  // as lab::run_paper_ucs

@@ -253,6 +253,13 @@ inline std::uint64_t rollback_interval(const loading_options& l, const paper_par
   return std::max<std::uint64_t>(1000, n);
 }
 
+/// @brief The rollback's limit on the platen's advance: `l.max_advance_velocity`, or when that
+/// is 0 five times `initial_velocity`, the platen speed that gives the target radial strain rate
+/// (see loading_options::max_advance_velocity for the runs behind the factor).
+inline double advance_limit(const loading_options& l, double initial_velocity) {
+  return l.max_advance_velocity > 0 ? l.max_advance_velocity : 5.0 * initial_velocity;
+}
+
 /// @brief Macroscopic results read off the curve.
 struct ucs_results {
   double ucs = 0;  ///< Pa
@@ -303,7 +310,6 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
   stop.max_axial_strain = l.max_axial_strain;
   const double H = so.height;
   const double nu = 0.3;  // a typical rock Poisson's ratio: only scales the first guesses and gains
-  out.interval = rollback_interval(l, p, H, t.sim.dt);
   const auto t0 = std::chrono::steady_clock::now();
   const auto wall = [&] {
     return wall_before +
@@ -355,12 +361,11 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
     } else if (l.control == "radial") {
       control::rollback<> c;
       c.rate = l.radial_strain_rate;
-      c.interval = out.interval;
+      c.interval = out.interval = rollback_interval(l, p, H, t.sim.dt);
       c.tolerance = l.tolerance;
       c.max_velocity = l.max_velocity;
       c.initial_velocity = l.radial_strain_rate * H / nu;
-      c.max_advance_velocity =
-          l.max_advance_velocity > 0 ? l.max_advance_velocity : 5.0 * c.initial_velocity;
+      c.max_advance_velocity = advance_limit(l, c.initial_velocity);
       try {
         out.why = drive(c);
       } catch (...) {
@@ -378,7 +383,7 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
         c.rate = rate;
         c.kp = H / (g * l.servo_time);
         c.ti = 4 * l.servo_time;
-        c.interval = 50;
+        c.interval = out.interval = 50;
         c.max_velocity = l.max_velocity;
         out.why = drive(c);
         out.tracking_error = c.max_error;
