@@ -66,7 +66,7 @@ TEST_CASE("check_failure: mode by criteria 1-3 whichever breakage criterion fire
   rockdem::bond::timoshenko_beam law{};
   law.tensile_strength = 60e6;
   law.shear_strength = 245e6;
-  const rockdem::bond::timoshenko_beam::state_type st{1e10, 3e9, 0.25, 1.0, 0, 0};
+  const rockdem::bond::timoshenko_beam::state_type st{1.0, 0, 0, 1e10f, 0.25f};
   const double D = st.diameter;
   using rockdem::bond::break_criterion;
   using rockdem::bond::force;

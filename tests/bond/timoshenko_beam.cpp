@@ -62,10 +62,18 @@ TEST_CASE("timoshenko_beam: state of a new bond and its stiffness accessors") {
     const hand_beam h(Ep, nup, ra, rb);
     const double d0 = 1.01 * (ra + rb);  // bonded with a gap: L is still ra + rb (eq 4)
     const auto st = law.make_state(ra, rb, d0);
-    CHECK(rel(timoshenko_beam::normal_stiffness(st), h.kn) < 1e-14);
-    CHECK(rel(timoshenko_beam::shear_stiffness(st), h.ks) < 1e-14);
-    CHECK(rel(timoshenko_beam::rotational_stiffness(st), h.kt) < 1e-14);
-    CHECK(rel(st.diameter, h.D) < 1e-15);
+    // kn and D are stored as float (rounding <= 2^-24 = 6.0e-8); ks = kappa kn^3 / (kappa E^2 +
+    // 2 (1 + nu) kn^2) and ktheta = kn D^2 / 12 are derived from them, so their rounding is at
+    // most three float roundings (d ln ks / d ln kn lies in [1, 3]).
+    CHECK(rel(timoshenko_beam::normal_stiffness(st), h.kn) < 6.0e-8);
+    CHECK(rel(law.shear_stiffness(st), h.ks) < 1.8e-7);
+    CHECK(rel(timoshenko_beam::rotational_stiffness(st), h.kt) < 1.8e-7);
+    CHECK(rel(st.diameter, h.D) < 6.0e-8);
+    // And the derivation of ks is eq 10 itself: with the stored kn and D taken as exact (D / L =
+    // kn / E) it agrees with the beam formula to double precision.
+    const double L = ra + rb, q = st.kn / Ep;
+    const hand_beam exact(Ep, nup, 0.5 * L, 0.5 * L);  // D = L: phi and ks of equal disks
+    CHECK(rel(law.shear_stiffness(st), st.kn * q * q / (1.0 + exact.phi * q * q)) < 1e-14);
     CHECK(st.d0 == d0);
     CHECK(st.fs == 0.0);
     CHECK(st.m == 0.0);
@@ -86,17 +94,18 @@ TEST_CASE("timoshenko_beam: eq 1-3, normal spring in total form, shear and momen
   double fs = 0, m = 0;
   for (int k = 0; k < 3; ++k) {
     const kinematics kin{vec2(1, 0), dist[k], 0.0, vs[k], dw[k]};
-    const auto f = timoshenko_beam::update(st, kin, dt);
+    const auto f = law.update(st, kin, dt);
     fs += -h.ks * vs[k] * dt;
     m += -h.kt * dw[k] * dt;
-    CHECK(rel(f.fn, -h.kn * (dist[k] - d0)) < 1e-12);
-    CHECK(rel(f.fs, fs) < 1e-12);
-    CHECK(rel(f.m, m) < 1e-12);
+    // The stiffnesses carry the float rounding of kn and D (above).
+    CHECK(rel(f.fn, -h.kn * (dist[k] - d0)) < 6.0e-8);
+    CHECK(rel(f.fs, fs) < 1.8e-7);
+    CHECK(rel(f.m, m) < 1.8e-7);
     CHECK(f.fs == st.fs);
     CHECK(f.m == st.m);
   }
   // Compression is positive: a shortened bond pushes (fn > 0).
-  const auto fc = timoshenko_beam::update(st, kinematics{vec2(1, 0), d0 - 1e-9, 0, 0, 0}, dt);
+  const auto fc = law.update(st, kinematics{vec2(1, 0), d0 - 1e-9, 0, 0, 0}, dt);
   CHECK(fc.fn > 0);
 }
 
@@ -111,14 +120,19 @@ TEST_CASE("timoshenko_beam: stored energy of the three springs") {
   const double fn = -h.kn * (d - d0);
   const double expected =
       fn * fn / (2 * h.kn) + st.fs * st.fs / (2 * h.ks) + st.m * st.m / (2 * h.kt);
-  CHECK(rel(timoshenko_beam::strain_energy(st, d), expected) < 1e-12);
+  CHECK(rel(law.strain_energy(st, d), expected) < 3.6e-7);
+  // With the stored stiffnesses the energy is exact: eq 1-3's springs, 1/2 f^2 / k each.
+  const double kn = st.kn, ks = law.shear_stiffness(st),
+               kt = timoshenko_beam::rotational_stiffness(st), fn_s = -kn * (d - d0);
+  CHECK(rel(law.strain_energy(st, d),
+            fn_s * fn_s / (2 * kn) + st.fs * st.fs / (2 * ks) + st.m * st.m / (2 * kt)) < 1e-14);
 }
 
 TEST_CASE("timoshenko_beam: breakage thresholds of criteria 1 and 2 (sigma = fn/D, tau = fs/D)") {
   const timoshenko_beam law{};
   // A state with D = 0.5 m (a power of two) makes sigma = fn/D exact, so the thresholds can be
   // probed at exactly sigma_c and tau_c.
-  timoshenko_beam::state_type st{1e10, 3e9, 0.5, 1.0, 0, 0};
+  timoshenko_beam::state_type st{1.0, 0, 0, 1e10f, 0.5f};
   const double D = st.diameter;
   const double below = 1.0 - 1e-12;
   using rockdem::bond::force;
@@ -162,7 +176,7 @@ TEST_CASE("timoshenko_beam: breakage thresholds of criteria 1 and 2 (sigma = fn/
     const double fn = -1.3 * sigma_c * D, fs = 0.4 * tau_c * D;
     const auto c = law.check_failure(st, force{fn, fs, 0.7});
     REQUIRE(c.has_value());
-    CHECK(rel(c->energy, fn * fn / (2 * st.kn) + fs * fs / (2 * st.ks)) < 1e-14);
+    CHECK(rel(c->energy, fn * fn / (2 * st.kn) + fs * fs / (2 * law.shear_stiffness(st))) < 1e-14);
   }
 }
 
@@ -193,10 +207,10 @@ TEST_CASE("make_simulation: every bond record carries eq 9-12 for its own radii"
     const double ra = in.r[bd.a], rb = in.r[bd.b];
     const hand_beam h(Ep, nup, ra, rb);
     CHECK(bd.a < bd.b);
-    CHECK(rel(bd.s.kn, h.kn) < 1e-14);
-    CHECK(rel(bd.s.ks, h.ks) < 1e-14);
-    CHECK(rel(timoshenko_beam::rotational_stiffness(bd.s), h.kt) < 1e-14);
-    CHECK(rel(bd.s.diameter, h.D) < 1e-15);
+    CHECK(rel(bd.s.kn, h.kn) < 6.0e-8);  // float storage
+    CHECK(rel(sim.law.bond.shear_stiffness(bd.s), h.ks) < 1.8e-7);
+    CHECK(rel(timoshenko_beam::rotational_stiffness(bd.s), h.kt) < 1.8e-7);
+    CHECK(rel(bd.s.diameter, h.D) < 6.0e-8);
     // Stress-free at its length when bonded (here the lattice spacing, not ra + rb).
     CHECK(rel(bd.s.d0, 1e-3) < 1e-14);
   }

@@ -154,9 +154,8 @@ void check_same_state(const state<M>& a, const state<M>& b) {
   std::size_t diff = 0;
   for (std::size_t k = 0; k < a.bonds.size(); ++k) {
     const auto &p = a.bonds[k], &q = b.bonds[k];
-    diff += !(p.a == q.a && p.b == q.b && p.s.kn == q.s.kn && p.s.ks == q.s.ks &&
-              p.s.diameter == q.s.diameter && p.s.d0 == q.s.d0 && p.s.fs == q.s.fs &&
-              p.s.m == q.s.m && p.c == q.c);
+    diff += !(p.a == q.a && p.b == q.b && p.s.kn == q.s.kn && p.s.diameter == q.s.diameter &&
+              p.s.d0 == q.s.d0 && p.s.fs == q.s.fs && p.s.m == q.s.m && p.c == q.c);
   }
   REQUIRE(a.contacts.size() == b.contacts.size());
   for (std::size_t k = 0; k < a.contacts.size(); ++k) {

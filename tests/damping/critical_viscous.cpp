@@ -93,8 +93,15 @@ TEST_CASE("bond records store C_n = 2 sqrt(m_ij k_n), C_s = C_n sqrt(k_s/k_n) (e
     const double mij = 2 * mi * mj / (mi + mj);     // eq 8
     const double cn = 2 * std::sqrt(mij * h.kn);    // eq 6
     const double cs = cn * std::sqrt(h.ks / h.kn);  // eq 7
-    CHECK(rel(bd.c.cn, cn) < 1e-13);
-    CHECK(rel(bd.c.cs, cs) < 1e-13);
+    // Stored as float from the float kn (bond/timoshenko_beam.hpp): cn carries half of kn's
+    // rounding and its own (<= 2^-24 each), cs half of the derived ks's (three roundings) and its
+    // own.
+    CHECK(rel(bd.c.cn, cn) < 9.0e-8);
+    CHECK(rel(bd.c.cs, cs) < 1.5e-7);
+    // From the bond's own stored stiffnesses, the coefficients are eq 6-7 to one float rounding.
+    const double kn = bd.s.kn, ks = sim.law.bond.shear_stiffness(bd.s);
+    CHECK(rel(bd.c.cn, 2 * std::sqrt(mij * kn)) < 6.0e-8);
+    CHECK(rel(bd.c.cs, 2 * std::sqrt(mij * kn) * std::sqrt(ks / kn)) < 6.0e-8);
   }
 }
 
@@ -145,7 +152,10 @@ TEST_CASE("semi-implicit dashpots: one step by hand (own velocity new, neighbour
   // At the rest length, b moving away at u: no spring force this step, only the normal dashpot.
   const double u = 0.02;
   sim.st.particles.v[1] = vec2(u, 0);
-  const double m = disk_mass(r), kn = Ep, c = 2 * std::sqrt(m * kn), dt = sim.dt;
+  // The bond stores kn = E (D = L, eq 9) and C_n as float (bond/timoshenko_beam.hpp): the hand
+  // computation takes the same roundings, so it can be exact.
+  const double m = disk_mass(r), kn = static_cast<float>(Ep),
+               c = static_cast<float>(2 * std::sqrt(m * kn)), dt = sim.dt;
   rockdem::step(sim);
   // (m + 2 dt c) u' = (m + dt c) u_own + dt c u_other(old): b keeps (m + dt c) u / (m + 2 dt c),
   // a is pulled along by b's old velocity, dt c u / (m + 2 dt c). Tangential and rotational
@@ -161,7 +171,9 @@ TEST_CASE("semi-implicit dashpots: one step by hand (own velocity new, neighbour
 TEST_CASE("a released equal pair follows the semi-implicit recurrence, overshoot included") {
   using M = beam_damped<critical_viscous<semi_implicit>>;
   const double r = 0.5e-3, s0 = 1e-8;
-  const double m = disk_mass(r), kn = Ep, c = 2 * std::sqrt(m * kn);  // D = L: kn = E (eq 9)
+  // D = L: kn = E (eq 9); kn and C_n as the bond stores them, in float.
+  const double m = disk_mass(r), kn = static_cast<float>(Ep),
+               c = static_cast<float>(2 * std::sqrt(m * kn));
   const double omega = std::sqrt(2 * kn / m);  // relative normal mode, reduced mass m/2
   for (double fraction : {0.3, 0.8}) {
     CAPTURE(fraction);

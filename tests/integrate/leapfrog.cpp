@@ -95,7 +95,7 @@ TEST_CASE("leapfrog: exact for a constant force, in translation and rotation") {
   CHECK((p.v[0] - (v0 + (t - dt / 2) * F / 3.0)).norm() < 1e-13);
 }
 
-TEST_CASE("leapfrog: semi-implicit damping solves (M + 2 dt B) u' = (M + dt B) u + dt F") {
+TEST_CASE("leapfrog: semi-implicit damping solves (M + 2 dt B) (u' - u) = dt F") {
   const double m = 2.5, I = 0.3, dt = 0.01;
   SUBCASE("with rotation: a full 3x3 block") {
     auto p = one_particle(m, I, 1.0);
@@ -115,10 +115,10 @@ TEST_CASE("leapfrog: semi-implicit damping solves (M + 2 dt B) u' = (M + dt B) u
     Mb << b.xx, b.xy, b.xw, b.xy, b.yy, b.yw, b.xw, b.yw, b.ww;
     const Eigen::Matrix3d Md = Eigen::Vector3d(m, m, I).asDiagonal().toDenseMatrix();
     const Eigen::Matrix3d A = Md + 2 * dt * Mb;
-    const Eigen::Vector3d rhs = (Md + dt * Mb) * u0 + dt * Eigen::Vector3d(0.4, 1.1, -0.25);
+    const Eigen::Vector3d rhs = dt * Eigen::Vector3d(0.4, 1.1, -0.25);
     leapfrog::advance(p, l, dt, 0.0);
     const Eigen::Vector3d u1(p.v[0].x(), p.v[0].y(), p.rot.omega[0]);
-    CHECK((A * u1 - rhs).norm() < 1e-13 * rhs.norm());
+    CHECK((A * (u1 - u0) - rhs).norm() < 1e-13 * rhs.norm());
     CHECK((u1 - u0).norm() > 1e-3);  // the dashpots did act
     // Positions follow the new velocity.
     CHECK((p.x[0] - dt * p.v[0]).norm() < 1e-16);
@@ -137,13 +137,10 @@ TEST_CASE("leapfrog: semi-implicit damping solves (M + 2 dt B) u' = (M + dt B) u
     const damping_block b = l.block[0];
     Eigen::Matrix2d A;
     A << m + 2 * dt * b.xx, 2 * dt * b.xy, 2 * dt * b.xy, m + 2 * dt * b.yy;
-    Eigen::Matrix2d B;
-    B << b.xx, b.xy, b.xy, b.yy;
-    const Eigen::Vector2d rhs =
-        (m * Eigen::Matrix2d::Identity() + dt * B) * Eigen::Vector2d(-0.5, 0.9) +
-        dt * Eigen::Vector2d(2.0, -1.0);
+    const Eigen::Vector2d rhs = dt * Eigen::Vector2d(2.0, -1.0);
     leapfrog::advance(p, l, dt, 0.0);
-    CHECK((A * Eigen::Vector2d(p.v[0].x(), p.v[0].y()) - rhs).norm() < 1e-13 * rhs.norm());
+    const Eigen::Vector2d du = Eigen::Vector2d(p.v[0].x(), p.v[0].y()) - Eigen::Vector2d(-0.5, 0.9);
+    CHECK((A * du - rhs).norm() < 1e-13 * rhs.norm());
   }
 }
 

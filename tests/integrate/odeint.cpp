@@ -64,8 +64,8 @@ rockdem::simulation<M> make(const rockdem::specimen_input& in,
 }
 
 /// @brief The engine's accelerations at the simulation's positions and velocities, from a bond
-/// pass on a copy: M^-1 (f - B u), B being the semi-implicit dashpot block (so that the dashpots
-/// count in full at the current velocity, as the adapter's explicit ones).
+/// pass on a copy: M^-1 f (the loads hold every dashpot in full at the current velocity, as the
+/// adapter's explicit ones; the semi-implicit block only enters the velocity update).
 template <class M>
 coor engine_accelerations(const rockdem::simulation<M>& sim) {
   auto c = sim;
@@ -74,14 +74,7 @@ coor engine_accelerations(const rockdem::simulation<M>& sim) {
   const auto& l = c.work.load;
   coor a(3 * p.size(), 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    double f[3] = {l.f[i].x(), l.f[i].y(), M::rotational ? l.torque[i] : 0.0};
-    if constexpr (M::implicit_damping) {
-      const auto& b = l.block[i];
-      const double u[3] = {p.v[i].x(), p.v[i].y(), p.omega(i)};
-      f[0] -= b.xx * u[0] + b.xy * u[1] + b.xw * u[2];
-      f[1] -= b.xy * u[0] + b.yy * u[1] + b.yw * u[2];
-      f[2] -= b.xw * u[0] + b.yw * u[1] + b.ww * u[2];
-    }
+    const double f[3] = {l.f[i].x(), l.f[i].y(), M::rotational ? l.torque[i] : 0.0};
     a[3 * i] = f[0] * p.inv_mass[i];
     a[3 * i + 1] = f[1] * p.inv_mass[i];
     if constexpr (M::rotational) a[3 * i + 2] = f[2] * p.rot.inv_inertia[i];
@@ -177,7 +170,8 @@ TEST_CASE_TEMPLATE("bonded pair at small rotations: the adapter's loads are the 
   rockdem::compute_loads(probe);
   const auto& s = probe.st.bonds[0].s;
   const auto f = sys.bond_forces(ig::odeint_system<M>::pack_second_order(sim).first);
-  const double fs_scale = s.ks * s.d0 * 5e-5, m_scale = s.kn * s.diameter * s.diameter / 12 * 5e-5;
+  const double fs_scale = sim.law.bond.shear_stiffness(s) * s.d0 * 5e-5,
+               m_scale = s.kn * s.diameter * s.diameter / 12 * 5e-5;
   CHECK(std::abs(f[0].fs) > 1e-4 * fs_scale);
   CHECK(std::abs(f[0].fs - s.fs) < 1e-9 * fs_scale);
   CHECK(std::abs(f[0].m - s.m) < 1e-9 * m_scale);

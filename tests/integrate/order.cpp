@@ -160,20 +160,27 @@ TEST_CASE("with dashpots odeint's velocity_verlet is first order, runge_kutta4 s
     rockdem_test::random_velocities(sim, 0.1, 200.0, 7);
     return sim;
   };
-  const double dt0 = 0.1 * stable_bound();
-  const auto order_of = [&](auto stepper) {
+  // Each stepper from a step where its error is far above round-off at the finest level (the
+  // same end time, 100 stable bounds): RK4's errors at 0.1 of the bound were 9e-16
+  // and 7e-17 m, the round-off floor of millimetre positions, and its measured order moved with
+  // the last bits of the stiffnesses (3.6 to 4.1).
+  const auto order_of = [&](auto stepper, double fraction) {
+    const double dt0 = fraction * stable_bound();
+    const auto steps = static_cast<std::size_t>(std::lround(100.0 / fraction));
     std::vector<coor> q;
     for (int k = 0; k < 3; ++k) {
       auto sim = make(dt0 / (1 << k));
-      rockdem::integrate::integrate_odeint(sim, stepper, sim.dt, std::size_t{1000} << k);
+      rockdem::integrate::integrate_odeint(sim, stepper, sim.dt, steps << k);
       coor c;
       for (const auto& x : sim.st.particles.x) c.insert(c.end(), {x.x(), x.y()});
       q.push_back(c);
     }
+    MESSAGE("differences between levels ", distance(q[0], q[1]), " m, ", distance(q[1], q[2]),
+            " m");
     return std::log2(distance(q[0], q[1]) / distance(q[1], q[2]));
   };
-  const double vv = order_of(ode::velocity_verlet<coor>{});
-  const double rk = order_of(ode::runge_kutta4<coor>{});
+  const double vv = order_of(ode::velocity_verlet<coor>{}, 0.1);
+  const double rk = order_of(ode::runge_kutta4<coor>{}, 0.4);
   MESSAGE("damped lattice: velocity_verlet order ", vv, ", runge_kutta4 order ", rk);
   CHECK(std::abs(vv - 1.0) < 0.3);
   CHECK(std::abs(rk - 4.0) < 0.3);

@@ -60,8 +60,8 @@ constexpr double ra = 0.3e-3, rb = 0.5e-3;  // unequal radii throughout
 }  // namespace
 
 TEST_CASE("pure stretch and compression: fn = -kn (d - d0) along n, no shear, no torque") {
-  const hand_beam h(Ep, nup, ra, rb);
-  for (double u : {2e-9, -3e-9}) {  // stretch, then compression
+  const hand_beam h = as_stored(hand_beam(Ep, nup, ra, rb));  // float kn, D (scenes.hpp)
+  for (double u : {2e-9, -3e-9}) {                            // stretch, then compression
     CAPTURE(u);
     auto sim = make<beam_only>(tilted_pair(ra, rb, ra + rb, 0.7));
     const frame f0 = frame_of(sim);
@@ -80,7 +80,7 @@ TEST_CASE("pure stretch and compression: fn = -kn (d - d0) along n, no shear, no
 }
 
 TEST_CASE("pure shear: fs = -ks us, torque -(d/2) fs on both particles") {
-  const hand_beam h(Ep, nup, ra, rb);
+  const hand_beam h = as_stored(hand_beam(Ep, nup, ra, rb));  // float kn, D (scenes.hpp)
   auto sim = make<beam_only>(tilted_pair(ra, rb, ra + rb, -0.4));
   const frame f0 = frame_of(sim);
   // b moves along t by us = N u dt = 1e-8 m; the pair turns by us/d ~ 1e-5 rad, which changes
@@ -104,7 +104,7 @@ TEST_CASE("pure shear: fs = -ks us, torque -(d/2) fs on both particles") {
 }
 
 TEST_CASE("rotations: the moment is -ktheta dtheta; eq 2 adds both rotations to the shear") {
-  const hand_beam h(Ep, nup, ra, rb);
+  const hand_beam h = as_stored(hand_beam(Ep, nup, ra, rb));  // float kn, D (scenes.hpp)
   const int N = 500;
   const double wdot = 2.0;  // rad/s
   SUBCASE("opposite rotations: moment only") {
@@ -137,7 +137,7 @@ TEST_CASE("rotations: the moment is -ktheta dtheta; eq 2 adds both rotations to 
 }
 
 TEST_CASE("objectivity: a pre-stressed pair turned rigidly by 90 degrees keeps fn, fs, m") {
-  const hand_beam h(Ep, nup, ra, rb);
+  const hand_beam h = as_stored(hand_beam(Ep, nup, ra, rb));  // float kn, D (scenes.hpp)
   // Bonded with a gap (d0 = 1.02 L), so that a lever of L/2 instead of d/2 would show.
   auto sim = make<beam_only>(tilted_pair(ra, rb, 1.02 * (ra + rb), 0.3));
   const frame f0 = frame_of(sim);
@@ -242,7 +242,7 @@ TEST_CASE("particle order within a bond does not matter: swapped indices, mirror
 }
 
 TEST_CASE("a bond breaks in the first step where kn (d - d0)/D >= sigma_c: a tensile crack") {
-  const hand_beam h(Ep, nup, ra, rb);
+  const hand_beam h = as_stored(hand_beam(Ep, nup, ra, rb));  // float kn, D (scenes.hpp)
   // Heavy disks pulled apart at a constant 2 v = 0.1 m/s: 5e-9 m a step against a breaking
   // stretch of sigma_c D / kn = sigma_c L / E = 3.3e-7 m, so about 66 steps.
   auto sim = make<beam_only>(tilted_pair(ra, rb, ra + rb, 0.9), 5e-8, 1e20);
@@ -289,7 +289,7 @@ TEST_CASE("a bond breaks in the first step where kn (d - d0)/D >= sigma_c: a ten
 }
 
 TEST_CASE("a shear-driven break is a shear crack, in the step tau reaches tau_c") {
-  const hand_beam h(Ep, nup, ra, rb);
+  const hand_beam h = as_stored(hand_beam(Ep, nup, ra, rb));  // float kn, D (scenes.hpp)
   for (double approach : {0.0, 4e-4}) {  // pure shear (slight tension), then under compression
     CAPTURE(approach);
     auto sim = make<beam_only>(tilted_pair(ra, rb, ra + rb, -1.3), 5e-8, 1e20);
@@ -339,7 +339,7 @@ TEST_CASE("a shear-driven break is a shear crack, in the step tau reaches tau_c"
 }
 
 TEST_CASE("stable_time_step of a bonded pair: 2/omega_max of the hand-assembled K and M") {
-  const hand_beam h(Ep, nup, ra, rb);
+  const hand_beam h = as_stored(hand_beam(Ep, nup, ra, rb));  // float kn, D (scenes.hpp)
   // Along x: dofs (x_a, y_a, theta_a, x_b, y_b, theta_b). Eq 1: the normal spring acts on
   // x_b - x_a; eq 2: the shear spring on y_b - y_a - (L/2)(theta_a + theta_b); eq 3: the
   // rotational spring on theta_b - theta_a.

@@ -167,8 +167,10 @@ using beam_undamped = model<bond::timoshenko_beam, contact::none, damping::none>
 static_assert(sizeof(bond_record<beam_undamped>) ==
               2 * sizeof(index_t) + sizeof(bond::timoshenko_beam::state_type));
 static_assert(sizeof(bond_record<paper_model>) ==
-              sizeof(bond_record<beam_undamped>) + 2 * sizeof(double));
-static_assert(sizeof(bond::timoshenko_beam::state_type) == 48);
+              sizeof(bond_record<beam_undamped>) + 2 * sizeof(float));
+// The paper's bond: d0, fs, m (double) and kn, D (float); with its dashpots 48 bytes.
+static_assert(sizeof(bond::timoshenko_beam::state_type) == 32);
+static_assert(sizeof(bond_record<paper_model>) == 48);
 // A bond-only scene has no contact lists.
 static_assert(std::is_empty_v<decltype(state<beam_undamped>::contacts)>);
 static_assert(std::is_empty_v<decltype(state<beam_undamped>::wall_contacts)>);

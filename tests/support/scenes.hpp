@@ -193,8 +193,8 @@ inline double disk_inertia(double r) { return 0.5 * disk_mass(r) * r * r; }
 
 /// @brief Eq 4-5 and 9-12 by hand for radii ra, rb: kn, ks, ktheta and D.
 struct hand_beam {
-  double L, D, A, I, G, phi, kn, ks, kt;
-  hand_beam(double E, double nu, double ra, double rb) {
+  double E, L, D, A, I, G, phi, kn, ks, kt;
+  hand_beam(double E_, double nu, double ra, double rb) : E(E_) {
     L = ra + rb;                            // eq 4
     D = 2.0 * (2.0 * ra * rb / (ra + rb));  // eq 5
     A = D * 1.0;                            // D x 1 rectangle
@@ -206,5 +206,18 @@ struct hand_beam {
     kt = E * I / L;                                 // eq 11
   }
 };
+
+/// @brief The stiffnesses as the paper's bond stores them (bond/timoshenko_beam.hpp): kn and D
+/// rounded to float, ks (eq 10 with D / L = kn / E) and ktheta = kn D^2 / 12 derived from those,
+/// so that tests of the force assembly can stay exact; the formulas themselves are checked
+/// against hand_beam in tests/bond/timoshenko_beam.cpp.
+inline hand_beam as_stored(hand_beam h) {
+  h.kn = static_cast<float>(h.kn);
+  h.D = static_cast<float>(h.D);
+  const double two_one_nu = h.E / h.G;  // 2 (1 + nu), eq 12
+  h.ks = kappa * h.kn * h.kn * h.kn / (kappa * h.E * h.E + two_one_nu * h.kn * h.kn);
+  h.kt = h.kn * h.D * h.D * (1.0 / 12.0);
+  return h;
+}
 
 }  // namespace rockdem_test

@@ -56,14 +56,16 @@ struct timoshenko_beam {
   static constexpr bool has_bonds = true;
   static constexpr bool uses_rotation = true;
 
-  /// @brief Per-bond state: 48 bytes. k_theta = kn D^2 / 12 is derived, not stored.
+  /// @brief Per-bond state: 32 bytes. The constants kn and D are stored as float (relative
+  /// rounding 6e-8, far below what any input is known to); ks and k_theta are derived from them
+  /// (shear_stiffness, rotational_stiffness), so a bond record with its dashpots fits in 48
+  /// bytes. The history (d0, fs, m) stays double: it accumulates.
   struct state_type {
-    double kn = 0;        ///< eq 9
-    double ks = 0;        ///< eq 10
-    double diameter = 0;  ///< eq 5
-    double d0 = 0;        ///< centre distance when the bond formed, m
-    double fs = 0;        ///< shear spring force, N/m (eq 2 accumulated)
-    double m = 0;         ///< rotational spring moment, N m/m (eq 3 accumulated)
+    double d0 = 0;       ///< centre distance when the bond formed, m
+    double fs = 0;       ///< shear spring force, N/m (eq 2 accumulated)
+    double m = 0;        ///< rotational spring moment, N m/m (eq 3 accumulated)
+    float kn = 0;        ///< eq 9, N/m/m
+    float diameter = 0;  ///< eq 5, m
   };
 
   void validate() const {
@@ -77,21 +79,28 @@ struct timoshenko_beam {
   state_type make_state(double ra, double rb, double d0) const {
     const beam_stiffness k =
         timoshenko_stiffness(youngs_modulus, poissons_ratio, shear_correction, ra, rb);
-    return {k.kn, k.ks, k.diameter, d0, 0.0, 0.0};
+    return {d0, 0.0, 0.0, static_cast<float>(k.kn), static_cast<float>(k.diameter)};
   }
 
   static double normal_stiffness(const state_type& s) { return s.kn; }
-  static double shear_stiffness(const state_type& s) { return s.ks; }
+  /// @brief Eq 10 from kn alone: with q = D / L = kn / E (eq 9) and phi = c q^2,
+  /// c = E / (G kappa) = 2 (1 + nu) / kappa (eq 10, 12), ks = E q^3 / (1 + phi)
+  /// = kappa kn^3 / (kappa E^2 + 2 (1 + nu) kn^2): one division, no stored ks.
+  double shear_stiffness(const state_type& s) const {
+    const double kn = s.kn, E = youngs_modulus, kappa = shear_correction;
+    return kappa * kn * kn * kn / (kappa * E * E + 2.0 * (1.0 + poissons_ratio) * kn * kn);
+  }
   static double rotational_stiffness(const state_type& s) {
-    return s.kn * s.diameter * s.diameter * (1.0 / 12.0);  // E I / L = (E D / L) D^2 / 12
+    const double D = s.diameter;
+    return s.kn * D * D * (1.0 / 12.0);  // E I / L = (E D / L) D^2 / 12
   }
 
   /// @brief One step of eq 1-3: the normal force from the total stretch, the shear force and the
   /// moment from this step's relative motion.
-  static force update(state_type& s, const kinematics& k, double dt) {
-    s.fs -= s.ks * k.vs * dt;
+  force update(state_type& s, const kinematics& k, double dt) const {
+    s.fs -= shear_stiffness(s) * k.vs * dt;
     s.m -= rotational_stiffness(s) * k.dw * dt;
-    return {-s.kn * (k.distance - s.d0), s.fs, s.m};
+    return {-normal_stiffness(s) * (k.distance - s.d0), s.fs, s.m};
   }
 
   /// @brief Section 2.2: the bond breaks when the tensile stress reaches sigma_c (criterion 1) or
@@ -100,26 +109,30 @@ struct timoshenko_beam {
   /// @brief True when the bond breaks (section 2.2), compared as forces (sigma_c D, tau_c D) so
   /// that the intact case costs no division.
   bool fails(const state_type& s, const force& f) const {
-    return f.fn <= -tensile_strength * s.diameter || std::abs(f.fs) >= shear_strength * s.diameter;
+    const double D = s.diameter;
+    return f.fn <= -tensile_strength * D || std::abs(f.fs) >= shear_strength * D;
   }
 
   std::optional<crack> check_failure(const state_type& s, const force& f) const {
     if (!fails(s, f)) [[likely]]
       return std::nullopt;
     crack c;
-    c.sigma = f.fn / s.diameter;
-    c.tau = f.fs / s.diameter;
+    const double D = s.diameter;
+    c.sigma = f.fn / D;
+    c.tau = f.fs / D;
     c.criterion = (c.sigma < 0.0 && -c.sigma >= tensile_strength) ? break_criterion::tension
                                                                   : break_criterion::shear;
     c.mode = classify(c.sigma, c.tau);
-    c.energy = ae_energy(f.fn, f.fs, s.kn, s.ks);
+    c.energy = ae_energy(f.fn, f.fs, normal_stiffness(s), shear_stiffness(s));
     return c;
   }
 
   /// @brief Elastic energy stored in the three springs at centre distance d, J/m.
-  static double strain_energy(const state_type& s, double d) {
-    const double fn = -s.kn * (d - s.d0);
-    return ae_energy(fn, s.fs, s.kn, s.ks) + s.m * s.m / (2.0 * rotational_stiffness(s));
+  double strain_energy(const state_type& s, double d) const {
+    const double kn = normal_stiffness(s);
+    const double fn = -kn * (d - s.d0);
+    return ae_energy(fn, s.fs, kn, shear_stiffness(s)) +
+           s.m * s.m / (2.0 * rotational_stiffness(s));
   }
 };
 

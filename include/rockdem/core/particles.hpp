@@ -46,9 +46,11 @@ struct particle_store {
 };
 
 /// @brief The symmetric 3x3 (force, torque) damping block of one particle: the sum over its
-/// dashpots of c g g^T, g = (g_t, g_r) being the dashpot's Jacobian on this particle.
+/// dashpots of c g g^T, g = (g_t, g_r) being the dashpot's Jacobian on this particle. Stored as
+/// float: it only scales the implicit part of the dashpots (a relative rounding of 6e-8 in the
+/// damping, never in the springs), and halves the largest per-particle scratch array.
 struct damping_block {
-  double xx = 0, xy = 0, yy = 0, xw = 0, yw = 0, ww = 0;
+  float xx = 0, xy = 0, yy = 0, xw = 0, yw = 0, ww = 0;
 };
 
 /// @brief Loads accumulated during one step (scratch, not part of the state).
@@ -86,13 +88,13 @@ struct loads {
   void add_block(std::size_t i, double c, const vec2& gt, double gr) {
     if constexpr (Implicit) {
       damping_block& b = block[i];
-      b.xx += c * gt.x() * gt.x();
-      b.xy += c * gt.x() * gt.y();
-      b.yy += c * gt.y() * gt.y();
+      b.xx = static_cast<float>(b.xx + c * gt.x() * gt.x());
+      b.xy = static_cast<float>(b.xy + c * gt.x() * gt.y());
+      b.yy = static_cast<float>(b.yy + c * gt.y() * gt.y());
       if constexpr (Rotational) {
-        b.xw += c * gt.x() * gr;
-        b.yw += c * gt.y() * gr;
-        b.ww += c * gr * gr;
+        b.xw = static_cast<float>(b.xw + c * gt.x() * gr);
+        b.yw = static_cast<float>(b.yw + c * gt.y() * gr);
+        b.ww = static_cast<float>(b.ww + c * gr * gr);
       }
     }
   }

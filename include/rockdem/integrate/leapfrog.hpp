@@ -22,13 +22,16 @@ struct update_report {
 
 /// @brief Leapfrog: v(n+1/2) = v(n-1/2) + dt F(n) / m, x(n+1) = x(n) + dt v(n+1/2).
 ///
-/// With implicit dashpots, each particle solves (M + 2 dt B) u' = (M + dt B) u + dt F, where B
-/// is its own damping block and F already holds the springs and the neighbours' dashpot terms
-/// at the old velocities. Writing the damping matrix C = D + O (D its diagonal blocks), the
-/// damping operator alone is u' = (M + 2 dt D)^-1 (M + dt D - dt O) u; since D - O is positive
-/// semi-definite (each dashpot couples two blocks), its eigenvalues lie in [0, 1] for any dt:
-/// unconditionally stable and never oscillating. At steady state C u = F, as it must
-/// (docs/laws.md).
+/// With implicit dashpots, F holds the springs and every dashpot's force at the old velocities,
+/// and each particle solves (M + 2 dt B) (u' - u) = dt F, where B is its own damping block (the
+/// sum of c g g^T over its dashpots). This equals (M + 2 dt B) u' = (M + dt B) u + dt F_nb with
+/// F_nb the springs and only the neighbours' dashpot terms (the block-Jacobi form): writing the
+/// damping matrix C = D + O (D its diagonal blocks, the B of every particle), the damping operator
+/// alone is u' = (M + 2 dt D)^-1 (M + dt D - dt O) u; since D - O is positive semi-definite (each
+/// dashpot couples two blocks), its eigenvalues lie in [0, 1] for any dt: unconditionally stable
+/// and never oscillating. At steady state C u = F, as it must (docs/laws.md). The increment form
+/// keeps a rigid motion exact whatever the rounding of B (stored in float): its dashpot forces
+/// are exactly zero, so u' = u.
 struct leapfrog {
   static constexpr int order = 2;
   static constexpr const char* name = "leapfrog";
@@ -64,22 +67,20 @@ private:
       }
       const double im = p.inv_mass[i];
       if constexpr (Implicit) {
-        // (M + 2 dt B) u' = (M + dt B) u + dt F (F holds the neighbours' dashpot terms at the
-        // old velocities), divided through by M. The doubled own block makes every mode of the
-        // damping operator decay monotonically (eigenvalues in [0, 1]: no sign flip, so a
-        // critically damped pair does not overshoot) and an isolated dashpot exactly implicit.
+        // (M + 2 dt B) (u' - u) = dt F (F holds every dashpot at the old velocities), divided
+        // through by M. The doubled own block makes every mode of the damping operator decay
+        // monotonically (eigenvalues in [0, 1]: no sign flip, so a critically damped pair does
+        // not overshoot) and an isolated dashpot exactly implicit.
         const damping_block& b = l.block[i];
         const double ci = dt * im;
         if constexpr (Rot) {
           const double cj = dt * p.rot.inv_inertia[i];
-          const double vx = p.v[i].x(), vy = p.v[i].y(), w = p.rot.omega[i];
-          const double r0 = vx + ci * (f.x() + b.xx * vx + b.xy * vy + b.xw * w);
-          const double r1 = vy + ci * (f.y() + b.xy * vx + b.yy * vy + b.yw * w);
-          const double r2 = w + cj * (tq + b.xw * vx + b.yw * vy + b.ww * w);
+          const double r0 = ci * f.x(), r1 = ci * f.y(), r2 = cj * tq;
           const double c2 = 2.0 * ci, d2 = 2.0 * cj;
-          const double a00 = 1.0 + c2 * b.xx, a01 = c2 * b.xy, a02 = c2 * b.xw;
-          const double a10 = a01, a11 = 1.0 + c2 * b.yy, a12 = c2 * b.yw;
-          const double a20 = d2 * b.xw, a21 = d2 * b.yw, a22 = 1.0 + d2 * b.ww;
+          const double bxx = b.xx, bxy = b.xy, byy = b.yy, bxw = b.xw, byw = b.yw, bww = b.ww;
+          const double a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a02 = c2 * bxw;
+          const double a10 = a01, a11 = 1.0 + c2 * byy, a12 = c2 * byw;
+          const double a20 = d2 * bxw, a21 = d2 * byw, a22 = 1.0 + d2 * bww;
           // Cramer's rule; the matrix is similar to a positive definite one.
           const double c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22,
                        c02 = a10 * a21 - a11 * a20;
@@ -90,16 +91,14 @@ private:
               (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
           const double u2 =
               (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
-          p.v[i] = vec2(u0, u1);
-          p.rot.omega[i] = u2;
+          p.v[i] += vec2(u0, u1);
+          p.rot.omega[i] += u2;
         } else {
-          const double vx = p.v[i].x(), vy = p.v[i].y();
-          const double r0 = vx + ci * (f.x() + b.xx * vx + b.xy * vy);
-          const double r1 = vy + ci * (f.y() + b.xy * vx + b.yy * vy);
+          const double r0 = ci * f.x(), r1 = ci * f.y();
           const double c2 = 2.0 * ci;
           const double a00 = 1.0 + c2 * b.xx, a01 = c2 * b.xy, a11 = 1.0 + c2 * b.yy;
           const double inv_det = 1.0 / (a00 * a11 - a01 * a01);
-          p.v[i] = vec2(a11 * r0 - a01 * r1, a00 * r1 - a01 * r0) * inv_det;
+          p.v[i] += vec2(a11 * r0 - a01 * r1, a00 * r1 - a01 * r0) * inv_det;
         }
       } else {
         p.v[i] += (dt * im) * f;

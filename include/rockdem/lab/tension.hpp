@@ -29,10 +29,10 @@
 ///
 /// Stress. The tensile stress is the net force that the specimen exerts on the top grip, per
 /// unit width, positive in tension: minus the sum over the top-grip particles of the y-loads of
-/// the last step (compute_loads: bond, contact and wall springs, and the dashpots). With
-/// semi-implicit dashpots each particle's own dashpot terms are in its damping block B rather
-/// than in the force F: the leapfrog update is M (u' - u) / dt = F - B (2 u' - u), and with
-/// u' = u the load of a grip particle is F - B u, u its prescribed velocity.
+/// the last step (compute_loads: bond, contact and wall springs, and every dashpot at the
+/// current velocities; with semi-implicit dashpots the damping block only changes how a free
+/// particle's velocity answers that load, integrate/leapfrog.hpp, and a grip particle's velocity
+/// is prescribed).
 /// Forces between two grip particles cancel in the sum, so what remains is the pull of the free
 /// particles. The same sum over the bottom grip gives the reaction there (equal in a quasi-static
 /// test).
@@ -112,21 +112,12 @@ struct tension_rig {
   }
 
   /// @brief The y-force the specimen exerts on a grip in the last step, N/m: the sum of its
-  /// particles' loads F - B u (the file comment). Zero before the first step.
+  /// particles' loads (springs and dashpots, the file comment). Zero before the first step.
   double grip_force(const simulation<M>& s, const std::vector<index_t>& grip) const {
     const auto& l = s.work.load;
-    const auto& p = s.st.particles;
-    if (l.f.size() != p.size()) return 0.0;
+    if (l.f.size() != s.st.particles.size()) return 0.0;
     double fy = 0;
-    for (const index_t i : grip) {
-      double f = l.f[i].y();
-      if constexpr (M::implicit_damping) {
-        const damping_block& b = l.block[i];
-        f -= b.xy * p.v[i].x() + b.yy * p.v[i].y();
-        if constexpr (M::rotational) f -= b.yw * p.rot.omega[i];
-      }
-      fy += f;
-    }
+    for (const index_t i : grip) fy += l.f[i].y();
     return fy;
   }
   /// @brief Tensile stress, Pa: the specimen pulls the top grip down.
@@ -231,8 +222,10 @@ tension_test<M> make_tension_test(const specimen::packing& pk, double width, dou
     for (auto& bd : sim.st.bonds) {
       if (rigid[bd.a] == rigid[bd.b]) continue;
       const double mij = damping::pair_mass(p.mass(bd.a), p.mass(bd.b));
-      bd.c.cn = law.damper.coefficient(mij, law.bond.normal_stiffness(bd.s));  // eq 6
-      bd.c.cs = law.damper.coefficient(mij, law.bond.shear_stiffness(bd.s));   // eq 7
+      bd.c.cn =
+          static_cast<float>(law.damper.coefficient(mij, law.bond.normal_stiffness(bd.s)));  // eq 6
+      bd.c.cs =
+          static_cast<float>(law.damper.coefficient(mij, law.bond.shear_stiffness(bd.s)));  // eq 7
     }
   }
 

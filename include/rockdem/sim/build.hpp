@@ -127,9 +127,11 @@ simulation<M> make_simulation(const specimen_input& in,
                               ") joins two particles at the same position");
       bond_record<M> bd{a, b, law.bond.make_state(p.r[a], p.r[b], d0), {}};
       if constexpr (M::damper::viscous) {
-        const double mij = damping::pair_mass(p.mass(a), p.mass(b));             // eq 8
-        bd.c.cn = law.damper.coefficient(mij, law.bond.normal_stiffness(bd.s));  // eq 6
-        bd.c.cs = law.damper.coefficient(mij, law.bond.shear_stiffness(bd.s));   // eq 7
+        const double mij = damping::pair_mass(p.mass(a), p.mass(b));  // eq 8
+        bd.c.cn = static_cast<float>(
+            law.damper.coefficient(mij, law.bond.normal_stiffness(bd.s)));  // eq 6
+        bd.c.cs = static_cast<float>(
+            law.damper.coefficient(mij, law.bond.shear_stiffness(bd.s)));  // eq 7
       }
       st.bonds.push_back(bd);
     }

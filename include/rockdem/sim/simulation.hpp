@@ -19,10 +19,11 @@
 
 namespace rockdem {
 
-/// @brief Dashpot coefficients of one bond (eq 6-7), stored only with a viscous damper.
+/// @brief Dashpot coefficients of one bond (eq 6-7), stored only with a viscous damper; constants,
+/// so float (relative rounding 6e-8) keeps the paper's bond record at 48 bytes.
 template <bool Viscous>
 struct bond_dashpots {
-  double cn = 0, cs = 0;
+  float cn = 0, cs = 0;
   bool operator==(const bond_dashpots&) const = default;
 };
 template <>
@@ -88,9 +89,12 @@ struct scratch {
   neighbor::cell_list cells;
   neighbor::exclusion excluded;
   neighbor::pair_list pairs;
-  neighbor::pair_list broken;                             ///< bonds broken in this step
-  std::vector<std::pair<std::size_t, vec2>> wall_spring;  ///< (wall contact, spring force)
+  neighbor::pair_list broken;  ///< bonds broken in this step
+  // Per wall contact k of this step: touching?, spring force, dashpot coefficients, lever.
+  std::vector<unsigned char> wall_touch;
+  std::vector<vec2> wall_spring;
   std::vector<double> wall_cn, wall_cs, wall_lever;
+  std::vector<std::size_t> wall_at;  ///< first wall contact of each (wall, chunk)
   // Threads and the chunk plan (sim/parallel.hpp).
   parallel::pool_handle pool;
   std::vector<std::size_t> bond_at, contact_at;  ///< first bond / contact of each chunk

@@ -17,21 +17,19 @@ namespace rockdem {
 namespace detail {
 
 /// @brief A dashpot between a and b with coefficient c, Jacobians (ga, gra) and (gb, grb), and
-/// the current contributions wa = ga . u_a, wb = gb . u_b to its relative velocity.
+/// the current contributions wa = ga . u_a, wb = gb . u_b to its relative velocity: its force at
+/// the current velocities, and with implicit damping its own blocks c g g^T (the integrator
+/// takes each particle's own part at the new velocity, integrate/leapfrog.hpp).
 template <class M>
 inline void add_dashpot(scratch<M>& w, const typename M::damper&, index_t a, const vec2& ga,
                         double gra, index_t b, const vec2& gb, double grb, double c, double wa,
                         double wb) {
   auto& l = w.load;
+  l.add(a, -c * (wa + wb), ga, gra);
+  l.add(b, -c * (wa + wb), gb, grb);
   if constexpr (M::implicit_damping) {
-    // Own velocity implicit (block), neighbour's explicit (block-Jacobi).
-    l.add(a, -c * wb, ga, gra);
     l.add_block(a, c, ga, gra);
-    l.add(b, -c * wa, gb, grb);
     l.add_block(b, c, gb, grb);
-  } else {
-    l.add(a, -c * (wa + wb), ga, gra);
-    l.add(b, -c * (wa + wb), gb, grb);
   }
 }
 
@@ -41,12 +39,8 @@ template <class M>
 inline void add_wall_dashpot(scratch<M>& w, index_t p, const vec2& g, double gr, double c,
                              double wp, double wwall) {
   auto& l = w.load;
-  if constexpr (M::implicit_damping) {
-    l.add(p, -c * wwall, g, gr);
-    l.add_block(p, c, g, gr);
-  } else {
-    l.add(p, -c * (wp + wwall), g, gr);
-  }
+  l.add(p, -c * (wp + wwall), g, gr);
+  if constexpr (M::implicit_damping) l.add_block(p, c, g, gr);
 }
 
 template <class M>
@@ -106,16 +100,24 @@ void rebuild_neighbors(simulation<M>& sim) {
 
 /// @brief True when some pair may have come within contact since the last rebuild: a particle
 /// moved more than half the skin, or a particle and a platen together moved more than the skin.
+/// The particles' sweep runs on the simulation's threads (a maximum: the same for any count).
 template <class M>
-bool needs_rebuild(const simulation<M>& sim) {
+bool needs_rebuild(simulation<M>& sim) {
   if constexpr (!M::has_contacts) {
     return false;
   } else {
     const auto& st = sim.st;
-    double d2 = 0;
-    for (std::size_t i = 0; i < st.particles.size(); ++i)
-      d2 = std::max(d2, (st.particles.x[i] - st.x_at_rebuild[i]).squaredNorm());
-    const double dmax = std::sqrt(d2);
+    const vec2* x = st.particles.x.data();
+    const vec2* x0 = st.x_at_rebuild.data();
+    std::array<double, 257> part{};
+    parallel::for_each_range(sim.work.pool.get(sim.config.threads), st.particles.size(),
+                             [&](unsigned t, std::size_t b, std::size_t e) {
+                               double d2 = 0;
+                               for (std::size_t i = b; i < e; ++i)
+                                 d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
+                               part[t] = d2;
+                             });
+    const double dmax = std::sqrt(*std::max_element(part.begin(), part.end()));
     double wmax = 0;
     for (std::size_t k = 0; k < st.walls.size(); ++k)
       wmax = std::max(wmax, (st.walls[k].point - st.wall_at_rebuild[k]).norm());
@@ -204,37 +206,33 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
       double Ta = -h * fr.fs - fr.m, Tb = -h * fr.fs + fr.m;
       if constexpr (viscous) {
         const double cn = bd.c.cn, cs = bd.c.cs;
-        // Dashpots (eq 6-7), relative velocities w = g_a.u_a + g_b.u_b split per particle.
+        // Relative velocities w = g_a.u_a + g_b.u_b, split per particle.
         const double sa = -ta - h * wa, sb = tb - h * wb;  // shear parts of a and b
+        // The dashpots' forces at the current velocities (eq 6-7); with implicit damping the
+        // integrator takes each particle's own part at the new velocity through its block.
+        const double wn = nb - na, ws = sa + sb;
+        Fa_n += cn * wn;
+        Fb_n -= cn * wn;
+        Fa_t += cs * ws;
+        Ta += cs * h * ws;
+        Fb_t -= cs * ws;
+        Tb += cs * h * ws;
         if constexpr (implicit) {
-          // Own part implicit (the block c g g^T), the other particle's part explicit.
-          Fa_n += cn * nb;
-          Fb_n += cn * na;
-          Fa_t += cs * sb;
-          Ta += cs * h * sb;
-          Fb_t -= cs * sa;
-          Tb += cs * h * sa;
+          // The blocks c g g^T of both particles, t t^T = [ny^2, -nx ny; -nx ny, nx^2].
           const double nxx = nx * nx, nyy = ny * ny, nxy = nx * ny;
-          const double bxx = cn * nxx + cs * nyy, byy = cn * nyy + cs * nxx,
-                       bxy = (cn - cs) * nxy;  // t t^T = [ny^2, -nx ny; -nx ny, nx^2]
+          const double bxx = cn * nxx + cs * nyy, byy = cn * nyy + cs * nxx, bxy = (cn - cs) * nxy;
           const double csh = cs * h;
           const double bxw = -csh * ny, byw = csh * nx, bww = csh * h;
           damping_block& A = blk[a];
           damping_block& B = blk[b];
-          A.xx += bxx, A.xy += bxy, A.yy += byy;
-          B.xx += bxx, B.xy += bxy, B.yy += byy;
+          // Summed in double, stored in float (core/particles.hpp).
+          auto acc = [](float& to, double add) { to = static_cast<float>(to + add); };
+          acc(A.xx, bxx), acc(A.xy, bxy), acc(A.yy, byy);
+          acc(B.xx, bxx), acc(B.xy, bxy), acc(B.yy, byy);
           if constexpr (rot) {
-            A.xw += bxw, A.yw += byw, A.ww += bww;
-            B.xw -= bxw, B.yw -= byw, B.ww += bww;
+            acc(A.xw, bxw), acc(A.yw, byw), acc(A.ww, bww);
+            acc(B.xw, -bxw), acc(B.yw, -byw), acc(B.ww, bww);
           }
-        } else {
-          const double wn = nb - na, ws = sa + sb;
-          Fa_n += cn * wn;
-          Fb_n -= cn * wn;
-          Fa_t += cs * ws;
-          Ta += cs * h * ws;
-          Fb_t -= cs * ws;
-          Tb += cs * h * ws;
         }
       }
       f[a].x() += Fa_n * nx - Fa_t * ny;
@@ -329,27 +327,28 @@ void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std:
 
 }  // namespace detail
 
-/// @brief The wall pass: particles on the platens (eq 18-19 with the wall's modulus, the wall's
-/// friction). The contact point is on the wall surface, at r - delta from the centre. The
-/// spring part of each wall force is kept so that the platen's reaction can be completed with
-/// the dashpots at the new velocities after the update.
+namespace detail {
+
+/// @brief The wall contacts [first, last): particles on the platens (eq 18-19 with the wall's
+/// modulus, the wall's friction). The contact point is on the wall surface, at r - delta from
+/// the centre. Each contact writes only its own particle's loads and its own slot k of the
+/// reaction scratch (the spring force, kept so that the platen's reaction can be completed with
+/// the dashpots at the new velocities after the update), so ranges of contacts whose particles
+/// lie in one chunk run in parallel with the chunk's pairs.
 template <class M>
-void wall_pass(simulation<M>& sim) {
-  auto& st = sim.st;
-  auto& w = sim.work;
-  w.wall_spring.clear();
-  w.wall_cn.clear();
-  w.wall_cs.clear();
-  w.wall_lever.clear();
+void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
   if constexpr (M::has_contacts) {
+    auto& st = sim.st;
+    auto& w = sim.work;
     auto& p = st.particles;
     const auto& law = sim.law.contact;
     const double dt = sim.dt;
-    for (std::size_t k = 0; k < st.wall_contacts.size(); ++k) {
+    for (std::size_t k = first; k < last; ++k) {
       auto& c = st.wall_contacts[k];
       const boundary::platen& wall = st.walls[c.wall];
       const index_t i = c.p;
       const double delta = p.r[i] - wall.distance(p.x[i]);
+      w.wall_touch[k] = delta > 0;
       if (!(delta > 0)) {
         law.reset_wall(c.s);
         continue;
@@ -363,7 +362,7 @@ void wall_pass(simulation<M>& sim) {
       const contact::force f = law.update_wall(c.s, wall, delta, vs, dt);
       const vec2 spring = f.fn * n + f.fs * t;
       w.load.add(i, 1.0, spring, -l * f.fs);
-      w.wall_spring.emplace_back(k, spring);
+      w.wall_spring[k] = spring;
       double cn = 0, cs = 0;
       if constexpr (M::damper::viscous) {
         const auto& dmp = sim.law.damper;
@@ -376,11 +375,33 @@ void wall_pass(simulation<M>& sim) {
                                       -wall.velocity.dot(t));
         }
       }
-      w.wall_cn.push_back(cn);
-      w.wall_cs.push_back(cs);
-      w.wall_lever.push_back(l);
+      w.wall_cn[k] = cn;
+      w.wall_cs[k] = cs;
+      w.wall_lever[k] = l;
     }
   }
+}
+
+/// @brief Size the wall contacts' reaction scratch for this step.
+template <class M>
+void prepare_wall_scratch(simulation<M>& sim) {
+  auto& w = sim.work;
+  const std::size_t n = sim.st.wall_contacts.size();
+  w.wall_touch.assign(n, 0);
+  w.wall_spring.resize(n);
+  w.wall_cn.resize(n);
+  w.wall_cs.resize(n);
+  w.wall_lever.resize(n);
+}
+
+}  // namespace detail
+
+/// @brief The wall pass alone, serially: every wall contact's loads (detail::wall_range). The
+/// step runs the same contacts inside the chunk plan, beside the pairs of their particles.
+template <class M>
+void wall_pass(simulation<M>& sim) {
+  detail::prepare_wall_scratch(sim);
+  detail::wall_range(sim, 0, sim.st.wall_contacts.size());
 }
 
 /// @brief The platens' reactions: minus the spring forces on their particles, minus the dashpot
@@ -392,17 +413,17 @@ void wall_reactions(simulation<M>& sim) {
   for (auto& wall : st.walls) wall.force = vec2::Zero();
   if constexpr (M::has_contacts) {
     const auto& p = st.particles;
-    for (std::size_t q = 0; q < w.wall_spring.size(); ++q) {
-      const auto& [k, spring] = w.wall_spring[q];
+    for (std::size_t k = 0; k < w.wall_touch.size(); ++k) {
+      if (!w.wall_touch[k]) continue;
       const auto& c = st.wall_contacts[k];
       boundary::platen& wall = st.walls[c.wall];
-      vec2 f = spring;
+      vec2 f = w.wall_spring[k];
       if constexpr (M::damper::viscous) {
         const vec2 n = wall.normal, t = perp(n);
         const vec2 dv = p.v[c.p] - wall.velocity;
-        f -= w.wall_cn[q] * dv.dot(n) * n;
+        f -= w.wall_cn[k] * dv.dot(n) * n;
         if constexpr (M::tangential)
-          f -= w.wall_cs[q] * (dv.dot(t) - w.wall_lever[q] * p.omega(c.p)) * t;
+          f -= w.wall_cs[k] * (dv.dot(t) - w.wall_lever[k] * p.omega(c.p)) * t;
       }
       wall.force -= f;
     }
@@ -411,7 +432,8 @@ void wall_reactions(simulation<M>& sim) {
 
 namespace detail {
 
-/// @brief The bond and contact lists must be sorted by (a, b) with a < b for the chunk plan.
+/// @brief The bond and contact lists must be sorted by (a, b) with a < b for the chunk plan, and
+/// the wall contacts by (wall, p).
 /// make_simulation and the step keep them so; a state restored or loaded from elsewhere is
 /// checked (and sorted if needed) the first time it is stepped.
 template <class M>
@@ -428,9 +450,15 @@ void ensure_pair_order(simulation<M>& sim) {
     if (!std::is_sorted(st.bonds.begin(), st.bonds.end(), key_order))
       std::stable_sort(st.bonds.begin(), st.bonds.end(), key_order);
   }
-  if constexpr (M::has_contacts)
+  if constexpr (M::has_contacts) {
     if (!std::is_sorted(st.contacts.begin(), st.contacts.end(), key_order))
       std::stable_sort(st.contacts.begin(), st.contacts.end(), key_order);
+    auto wall_order = [](const auto& x, const auto& y) {
+      return neighbor::pair_key(x.wall, x.p) < neighbor::pair_key(y.wall, y.p);
+    };
+    if (!std::is_sorted(st.wall_contacts.begin(), st.wall_contacts.end(), wall_order))
+      std::stable_sort(st.wall_contacts.begin(), st.wall_contacts.end(), wall_order);
+  }
 }
 
 /// @brief First element of each chunk in a list sorted by a.
@@ -447,11 +475,34 @@ void chunk_offsets(const List& list, const parallel::chunk_plan& plan,
   at[plan.count] = list.size();
 }
 
-/// @brief The bond and/or contact passes over the chunk plan (sim/parallel.hpp): colour by
-/// colour, the chunks of a colour in parallel, then the deferred pairs in list order, then the
-/// cracks logged in chunk order and the broken bonds dropped. With `Zero` the loads are cleared
-/// first (by the first colour's chunks, each clearing the range it may write).
-template <bool Bonds, bool Contacts, bool Zero, class M>
+/// @brief First wall contact of each (wall, chunk): the wall contacts are sorted by (wall, p), so
+/// those of wall wi whose particles lie in chunk c are [at[wi (count + 1) + c],
+/// at[wi (count + 1) + c + 1]).
+template <class List>
+void wall_chunk_offsets(const List& list, std::size_t walls, const parallel::chunk_plan& plan,
+                        std::vector<std::size_t>& at) {
+  const std::size_t stride = plan.count + 1;
+  at.resize(walls * stride);
+  auto it = list.begin();
+  for (std::size_t wi = 0; wi < walls; ++wi) {
+    const auto end =
+        std::partition_point(it, list.end(), [wi](const auto& r) { return r.wall <= wi; });
+    for (std::size_t c = 0; c < plan.count; ++c) {
+      const std::size_t lo = plan.begin(c);
+      it = std::partition_point(it, end, [lo](const auto& r) { return r.p < lo; });
+      at[wi * stride + c] = static_cast<std::size_t>(it - list.begin());
+    }
+    at[wi * stride + plan.count] = static_cast<std::size_t>(end - list.begin());
+    it = end;
+  }
+}
+
+/// @brief The bond, contact and/or wall passes over the chunk plan (sim/parallel.hpp): colour by
+/// colour, the chunks of a colour in parallel (a chunk's pairs, then the wall contacts of its
+/// own particles), then the deferred pairs in list order, then the cracks logged in chunk order
+/// and the broken bonds dropped. With `Zero` the loads are cleared first (by the first colour's
+/// chunks, each clearing the range it may write).
+template <bool Bonds, bool Contacts, bool Zero, bool Walls = false, class M>
 void pair_passes(simulation<M>& sim) {
   auto& st = sim.st;
   auto& w = sim.work;
@@ -462,6 +513,12 @@ void pair_passes(simulation<M>& sim) {
   constexpr bool do_contacts = Contacts && M::has_contacts;
   if constexpr (do_bonds) chunk_offsets(st.bonds, plan, w.bond_at);
   if constexpr (do_contacts) chunk_offsets(st.contacts, plan, w.contact_at);
+  constexpr bool do_walls = Walls && M::has_contacts;
+  [[maybe_unused]] const std::size_t walls = st.walls.size(), stride = plan.count + 1;
+  if constexpr (do_walls) {
+    prepare_wall_scratch(sim);
+    wall_chunk_offsets(st.wall_contacts, walls, plan, w.wall_at);
+  }
   w.chunk_cracks.resize(plan.count);
   w.deferred_bonds.resize(plan.count);
   w.deferred_contacts.resize(plan.count);
@@ -477,11 +534,17 @@ void pair_passes(simulation<M>& sim) {
       if constexpr (do_contacts)
         contact_range(sim, w.contact_at[c], w.contact_at[c + 1], lo, hi, limit,
                       w.deferred_contacts[c]);
+      if constexpr (do_walls)
+        for (std::size_t wi = 0; wi < walls; ++wi)
+          wall_range(sim, w.wall_at[wi * stride + c], w.wall_at[wi * stride + c + 1]);
     };
     auto weight = [&](std::size_t c) {
       std::size_t k = 0;
       if constexpr (do_bonds) k += w.bond_at[c + 1] - w.bond_at[c];
       if constexpr (do_contacts) k += w.contact_at[c + 1] - w.contact_at[c];
+      if constexpr (do_walls)  // a platen contact costs about three bonds (the Hertz inversion)
+        for (std::size_t wi = 0; wi < walls; ++wi)
+          k += 3 * (w.wall_at[wi * stride + c + 1] - w.wall_at[wi * stride + c]);
       return k;
     };
     parallel::for_each_chunk(pool, plan, color, chunk, weight);
@@ -532,8 +595,7 @@ void contact_pass(simulation<M>& sim) {
 template <class M>
 void compute_loads(simulation<M>& sim) {
   sim.work.load.resize(sim.st.particles.size());
-  detail::pair_passes<true, true, true>(sim);
-  wall_pass(sim);
+  detail::pair_passes<true, true, true, true>(sim);
 }
 
 namespace detail {
