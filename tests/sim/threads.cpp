@@ -47,7 +47,7 @@ TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
   auto one = compressed_specimen(1);
   auto two = compressed_specimen(2);
   auto three = compressed_specimen(3);
-  const auto plan = rockdem::parallel::plan_chunks(one.st.particles.size());
+  const auto plan = rockdem::parallel::plan_chunks(one.st.particles.size(), one.chunk);
   MESSAGE("particles " << one.st.particles.size() << ", bonds " << one.st.bonds.size()
                        << ", chunks " << plan.count << " of " << plan.size);
   REQUIRE(plan.count >= 2 * plan.colors);

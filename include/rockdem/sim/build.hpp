@@ -138,6 +138,10 @@ simulation<M> make_simulation(const specimen_input& in,
   }
   st.walls = std::move(walls);
   sim.skin = config.skin > 0 ? config.skin : 0.2 * rsum / static_cast<double>(n);
+  if constexpr (M::has_bonds)
+    sim.chunk = parallel::choose_chunk_size(n, st.bonds, [](const bond_record<M>& bd) {
+      return std::pair<std::size_t, std::size_t>{bd.a, bd.b};
+    });
   rebuild_neighbors(sim);
   if (config.time_step > 0) {
     set_time_step(sim, config.time_step);

@@ -141,6 +141,10 @@ struct simulation {
   settings config;
   double dt = 0;    ///< time step in use, s
   double skin = 0;  ///< Verlet skin in use, m
+  /// Particles per chunk of the threaded step (sim/parallel.hpp), chosen by make_simulation
+  /// from the bonds; 0: parallel::default_chunk_size. Fixes the order of the force sums, so the
+  /// results depend on it but not on the thread count.
+  std::size_t chunk = 0;
   state<M> st;
   scratch<M> work;
 };

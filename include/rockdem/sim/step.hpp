@@ -225,13 +225,16 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
           const double bxw = -csh * ny, byw = csh * nx, bww = csh * h;
           damping_block& A = blk[a];
           damping_block& B = blk[b];
-          // Summed in double, stored in float (core/particles.hpp).
-          auto acc = [](float& to, double add) { to = static_cast<float>(to + add); };
-          acc(A.xx, bxx), acc(A.xy, bxy), acc(A.yy, byy);
-          acc(B.xx, bxx), acc(B.xy, bxy), acc(B.yy, byy);
+          // Rounded to float once, summed in float (core/particles.hpp).
+          const float fxx = static_cast<float>(bxx), fxy = static_cast<float>(bxy),
+                      fyy = static_cast<float>(byy);
+          A.xx += fxx, A.xy += fxy, A.yy += fyy;
+          B.xx += fxx, B.xy += fxy, B.yy += fyy;
           if constexpr (rot) {
-            acc(A.xw, bxw), acc(A.yw, byw), acc(A.ww, bww);
-            acc(B.xw, -bxw), acc(B.yw, -byw), acc(B.ww, bww);
+            const float fxw = static_cast<float>(bxw), fyw = static_cast<float>(byw),
+                        fww = static_cast<float>(bww);
+            A.xw += fxw, A.yw += fyw, A.ww += fww;
+            B.xw -= fxw, B.yw -= fyw, B.ww += fww;
           }
         }
       }
@@ -508,7 +511,7 @@ void pair_passes(simulation<M>& sim) {
   auto& w = sim.work;
   const std::size_t n = st.particles.size();
   ensure_pair_order(sim);
-  const parallel::chunk_plan plan = parallel::plan_chunks(n);
+  const parallel::chunk_plan plan = parallel::plan_chunks(n, sim.chunk);
   constexpr bool do_bonds = Bonds && M::has_bonds;
   constexpr bool do_contacts = Contacts && M::has_contacts;
   if constexpr (do_bonds) chunk_offsets(st.bonds, plan, w.bond_at);
