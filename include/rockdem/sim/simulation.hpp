@@ -90,10 +90,13 @@ struct scratch {
   neighbor::exclusion excluded;
   neighbor::pair_list pairs;
   neighbor::pair_list broken;  ///< bonds broken in this step
-  // Per wall contact k of this step: touching?, spring force, dashpot coefficients, lever.
-  std::vector<unsigned char> wall_touch;
-  std::vector<vec2> wall_spring;
-  std::vector<double> wall_cn, wall_cs, wall_lever;
+  /// What the platen's reaction needs of one wall contact in this step (wall_reactions).
+  struct wall_term {
+    vec2 spring = vec2::Zero();        ///< spring force on the particle, N/m
+    double cn = 0, cs = 0, lever = 0;  ///< dashpot coefficients, contact lever
+    bool touching = false;
+  };
+  std::vector<wall_term> wall;       ///< one per wall contact, in the wall-contact list's order
   std::vector<std::size_t> wall_at;  ///< first wall contact of each (wall, chunk)
   // Threads and the chunk plan (sim/parallel.hpp).
   parallel::pool_handle pool;

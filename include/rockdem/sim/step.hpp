@@ -206,7 +206,6 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
       double Ta = -h * fr.fs - fr.m, Tb = -h * fr.fs + fr.m;
       if constexpr (viscous) {
         const double cn = bd.c.cn, cs = bd.c.cs;
-        // Relative velocities w = g_a.u_a + g_b.u_b, split per particle.
         const double sa = -ta - h * wa, sb = tb - h * wb;  // shear parts of a and b
         // The dashpots' forces at the current velocities (eq 6-7); with implicit damping the
         // integrator takes each particle's own part at the new velocity through its block.
@@ -351,7 +350,8 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
       const boundary::platen& wall = st.walls[c.wall];
       const index_t i = c.p;
       const double delta = p.r[i] - wall.distance(p.x[i]);
-      w.wall_touch[k] = delta > 0;
+      auto& term = w.wall[k];
+      term.touching = delta > 0;
       if (!(delta > 0)) {
         law.reset_wall(c.s);
         continue;
@@ -365,7 +365,7 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
       const contact::force f = law.update_wall(c.s, wall, delta, vs, dt);
       const vec2 spring = f.fn * n + f.fs * t;
       w.load.add(i, 1.0, spring, -l * f.fs);
-      w.wall_spring[k] = spring;
+      term.spring = spring;
       double cn = 0, cs = 0;
       if constexpr (M::damper::viscous) {
         const auto& dmp = sim.law.damper;
@@ -378,9 +378,9 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
                                       -wall.velocity.dot(t));
         }
       }
-      w.wall_cn[k] = cn;
-      w.wall_cs[k] = cs;
-      w.wall_lever[k] = l;
+      term.cn = cn;
+      term.cs = cs;
+      term.lever = l;
     }
   }
 }
@@ -388,13 +388,7 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
 /// @brief Size the wall contacts' reaction scratch for this step.
 template <class M>
 void prepare_wall_scratch(simulation<M>& sim) {
-  auto& w = sim.work;
-  const std::size_t n = sim.st.wall_contacts.size();
-  w.wall_touch.assign(n, 0);
-  w.wall_spring.resize(n);
-  w.wall_cn.resize(n);
-  w.wall_cs.resize(n);
-  w.wall_lever.resize(n);
+  sim.work.wall.assign(sim.st.wall_contacts.size(), {});
 }
 
 }  // namespace detail
@@ -416,17 +410,17 @@ void wall_reactions(simulation<M>& sim) {
   for (auto& wall : st.walls) wall.force = vec2::Zero();
   if constexpr (M::has_contacts) {
     const auto& p = st.particles;
-    for (std::size_t k = 0; k < w.wall_touch.size(); ++k) {
-      if (!w.wall_touch[k]) continue;
+    for (std::size_t k = 0; k < w.wall.size(); ++k) {
+      const auto& term = w.wall[k];
+      if (!term.touching) continue;
       const auto& c = st.wall_contacts[k];
       boundary::platen& wall = st.walls[c.wall];
-      vec2 f = w.wall_spring[k];
+      vec2 f = term.spring;
       if constexpr (M::damper::viscous) {
         const vec2 n = wall.normal, t = perp(n);
         const vec2 dv = p.v[c.p] - wall.velocity;
-        f -= w.wall_cn[k] * dv.dot(n) * n;
-        if constexpr (M::tangential)
-          f -= w.wall_cs[k] * (dv.dot(t) - w.wall_lever[k] * p.omega(c.p)) * t;
+        f -= term.cn * dv.dot(n) * n;
+        if constexpr (M::tangential) f -= term.cs * (dv.dot(t) - term.lever * p.omega(c.p)) * t;
       }
       wall.force -= f;
     }
