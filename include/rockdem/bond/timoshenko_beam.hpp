@@ -6,6 +6,7 @@
 #include "rockdem/bond/concepts.hpp"
 #include "rockdem/core/error.hpp"
 
+#include <cstddef>
 #include <optional>
 
 namespace rockdem::bond {
@@ -86,21 +87,71 @@ struct timoshenko_beam {
   /// @brief Eq 10 from kn alone: with q = D / L = kn / E (eq 9) and phi = c q^2,
   /// c = E / (G kappa) = 2 (1 + nu) / kappa (eq 10, 12), ks = E q^3 / (1 + phi)
   /// = kappa kn^3 / (kappa E^2 + 2 (1 + nu) kn^2): one division, no stored ks.
-  double shear_stiffness(const state_type& s) const {
-    const double kn = s.kn, E = youngs_modulus, kappa = shear_correction;
+  double shear_stiffness(const state_type& s) const { return shear_stiffness_of(double{s.kn}); }
+  static double rotational_stiffness(const state_type& s) {
+    return rotational_stiffness_of(double{s.kn}, double{s.diameter});
+  }
+  /// @brief Eq 10 as above on a number or on a vector of numbers (one per bond).
+  template <class T>
+  T shear_stiffness_of(T kn) const {
+    const double E = youngs_modulus, kappa = shear_correction;
     return kappa * kn * kn * kn / (kappa * E * E + 2.0 * (1.0 + poissons_ratio) * kn * kn);
   }
-  static double rotational_stiffness(const state_type& s) {
-    const double D = s.diameter;
-    return s.kn * D * D * (1.0 / 12.0);  // E I / L = (E D / L) D^2 / 12
+  /// @brief Eq 11: E I / L = (E D / L) D^2 / 12.
+  template <class T>
+  static T rotational_stiffness_of(T kn, T D) {
+    return kn * D * D * (1.0 / 12.0);
+  }
+
+  /// @brief The bond's numbers that one step reads (the constants widened to double), for T a
+  /// number or a vector of W numbers (the step's SIMD bond loop, sim/step.hpp).
+  template <class T>
+  struct lanes {
+    T kn, diameter, d0, fs, m;
+  };
+  template <class T, std::size_t W>
+  static lanes<T> gather(const state_type* const (&s)[W]) {
+    lanes<T> l;
+    for (std::size_t i = 0; i < W; ++i) {
+      l.kn[i] = s[i]->kn;
+      l.diameter[i] = s[i]->diameter;
+      l.d0[i] = s[i]->d0;
+      l.fs[i] = s[i]->fs;
+      l.m[i] = s[i]->m;
+    }
+    return l;
+  }
+  template <class T, std::size_t W>
+  static void store(state_type* const (&s)[W], const T& fs, const T& m) {
+    for (std::size_t i = 0; i < W; ++i) {
+      s[i]->fs = fs[i];
+      s[i]->m = m[i];
+    }
+  }
+
+  /// @brief Eq 1-3 on numbers or lanes: the normal force from the total stretch, the shear
+  /// force and the moment advanced by this step's relative motion (vs, dw) over dt.
+  template <class T>
+  void springs(const T& kn, const T& D, const T& d0, T& fs, T& m, const T& d, const T& vs,
+               const T& dw, double dt, T& fn) const {
+    fs = fs - shear_stiffness_of(kn) * vs * dt;
+    m = m - rotational_stiffness_of(kn, D) * dw * dt;
+    fn = -kn * (d - d0);
+  }
+  /// @brief Section 2.2's criteria 1-2 as forces (sigma_c D, tau_c D), on numbers or lanes:
+  /// |fs| >= tau_c D written as two comparisons, so that it needs no absolute value.
+  template <class T>
+  auto breaks(const T& D, const T& fn, const T& fs) const {
+    const T tau = shear_strength * D;
+    return (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
   }
 
   /// @brief One step of eq 1-3: the normal force from the total stretch, the shear force and the
   /// moment from this step's relative motion.
   force update(state_type& s, const kinematics& k, double dt) const {
-    s.fs -= shear_stiffness(s) * k.vs * dt;
-    s.m -= rotational_stiffness(s) * k.dw * dt;
-    return {-normal_stiffness(s) * (k.distance - s.d0), s.fs, s.m};
+    double fn;
+    springs<double>(s.kn, s.diameter, s.d0, s.fs, s.m, k.distance, k.vs, k.dw, dt, fn);
+    return {fn, s.fs, s.m};
   }
 
   /// @brief Section 2.2: the bond breaks when the tensile stress reaches sigma_c (criterion 1) or
@@ -109,8 +160,7 @@ struct timoshenko_beam {
   /// @brief True when the bond breaks (section 2.2), compared as forces (sigma_c D, tau_c D) so
   /// that the intact case costs no division.
   bool fails(const state_type& s, const force& f) const {
-    const double D = s.diameter;
-    return f.fn <= -tensile_strength * D || std::abs(f.fs) >= shear_strength * D;
+    return breaks<double>(s.diameter, f.fn, f.fs);
   }
 
   std::optional<crack> check_failure(const state_type& s, const force& f) const {

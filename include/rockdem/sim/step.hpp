@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 namespace rockdem {
 
@@ -127,11 +128,241 @@ bool needs_rebuild(simulation<M>& sim) {
 
 namespace detail {
 
+/// @brief What the bond loop stopped at: a bond that is deferred or that breaks (with its
+/// kinematics and spring forces, so that the crack is built without recomputing them).
+struct bond_event {
+  double d = 0, nx = 0, ny = 0;
+  bond::force fr;
+};
+
+/// @brief A bond's loads on its two particles and, with implicit dashpots, its block c g g^T
+/// (the same for both but for the signs of the xw, yw terms), on numbers or on lanes.
+template <class T>
+struct bond_terms {
+  T fax, fay, fbx, fby, ta, tb;
+  T bxx, bxy, byy, bxw, byw, bww;
+};
+
+/// @brief The loads of one bond (or of W bonds, lane by lane) from its spring forces (fn, fs, m)
+/// and, with a viscous damper, its dashpots cn, cs at the current velocities (eq 6-7). na, nb,
+/// ta, tb are the normal and tangential velocities of a and b, wa, wb their spins.
+/// Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
+/// g_s = (-t, -h | t, -h), g_theta = (0, -1 | 0, 1).
+template <bool Viscous, bool Implicit, class T>
+inline bond_terms<T> bond_loads(const T& nx, const T& ny, const T& h, const T& na, const T& nb,
+                                const T& ta, const T& tb, const T& wa, const T& wb, const T& fn,
+                                const T& fs, const T& m, const T& cn, const T& cs) {
+  bond_terms<T> o{};
+  T Fa_n = -fn, Fa_t = -fs, Fb_n = fn, Fb_t = fs;
+  o.ta = -h * fs - m;
+  o.tb = -h * fs + m;
+  if constexpr (Viscous) {
+    const T sa = -ta - h * wa, sb = tb - h * wb;  // shear parts of a and b
+    // With implicit damping the integrator takes each particle's own part at the new velocity
+    // through its block.
+    const T wn = nb - na, ws = sa + sb;
+    Fa_n += cn * wn;
+    Fb_n -= cn * wn;
+    Fa_t += cs * ws;
+    o.ta += cs * h * ws;
+    Fb_t -= cs * ws;
+    o.tb += cs * h * ws;
+    if constexpr (Implicit) {  // t t^T = [ny^2, -nx ny; -nx ny, nx^2]
+      const T nxx = nx * nx, nyy = ny * ny, nxy = nx * ny;
+      o.bxx = cn * nxx + cs * nyy;
+      o.byy = cn * nyy + cs * nxx;
+      o.bxy = (cn - cs) * nxy;
+      const T csh = cs * h;
+      o.bxw = -csh * ny;
+      o.byw = csh * nx;
+      o.bww = csh * h;
+    }
+  }
+  o.fax = Fa_n * nx - Fa_t * ny;
+  o.fay = Fa_n * ny + Fa_t * nx;
+  o.fbx = Fb_n * nx - Fb_t * ny;
+  o.fby = Fb_n * ny + Fb_t * nx;
+  return o;
+}
+
+/// @brief Add lane i of a bond's terms to its particles a and b. The block is rounded to float
+/// once and summed in float (core/particles.hpp).
+template <bool Rot, bool Implicit, class T>
+inline void scatter_bond(const bond_terms<T>& o, int i, index_t a, index_t b, vec2* __restrict f,
+                         double* __restrict tq, damping_block* __restrict blk) {
+  auto lane = [i](const T& v) -> double {
+    if constexpr (std::is_same_v<T, double>)
+      return v;
+    else
+      return v[i];
+  };
+  if constexpr (Implicit) {
+    damping_block& A = blk[a];
+    damping_block& B = blk[b];
+    const float fxx = static_cast<float>(lane(o.bxx)), fxy = static_cast<float>(lane(o.bxy)),
+                fyy = static_cast<float>(lane(o.byy));
+    A.xx += fxx, A.xy += fxy, A.yy += fyy;
+    B.xx += fxx, B.xy += fxy, B.yy += fyy;
+    if constexpr (Rot) {
+      const float fxw = static_cast<float>(lane(o.bxw)), fyw = static_cast<float>(lane(o.byw)),
+                  fww = static_cast<float>(lane(o.bww));
+      A.xw += fxw, A.yw += fyw, A.ww += fww;
+      B.xw -= fxw, B.yw -= fyw, B.ww += fww;
+    }
+  }
+  f[a].x() += lane(o.fax);
+  f[a].y() += lane(o.fay);
+  f[b].x() += lane(o.fbx);
+  f[b].y() += lane(o.fby);
+  if constexpr (Rot) {
+    tq[a] += lane(o.ta);
+    tq[b] += lane(o.tb);
+  }
+}
+
+#if defined(__GNUC__)
+/// @brief Bonds per SIMD group: vectors of doubles with GCC/Clang's vector extension, 4 lanes
+/// where AVX is enabled (-march), else 2 (SSE2, every x86-64). Every lane follows the scalar
+/// path's operations in the same order, so the results are the same bits either way (but for
+/// fused multiply-adds, where the compiler contracts the two paths differently).
+#if defined(__AVX__)
+inline constexpr std::size_t bond_lanes = 4;
+#else
+inline constexpr std::size_t bond_lanes = 2;
+#endif
+using bond_vec = double __attribute__((vector_size(bond_lanes * sizeof(double))));
+
+/// @brief A law whose step the SIMD group can run: eq 1-3 and the criteria on lanes.
+template <class Law>
+concept lane_law = requires(const Law& law, bond_vec v) {
+  Law::template gather<bond_vec, bond_lanes>;
+  law.template springs<bond_vec>(v, v, v, v, v, v, v, v, 0.0, v);
+  law.template breaks<bond_vec>(v, v, v);
+};
+
+/// @brief The W = bond_lanes bonds g[0..W) at once. Returns false, having changed nothing, when
+/// one of them is deferred (b >= limit) or breaks: the caller then takes them one at a time.
+/// The loads are added bond by bond in list order, as the scalar loop adds them.
+template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
+[[gnu::always_inline]] inline bool bond_group(const Law& law, Rec* __restrict g,
+                                              const std::size_t limit, const vec2* __restrict x,
+                                              const vec2* __restrict v, const double* __restrict om,
+                                              vec2* __restrict f, double* __restrict tq,
+                                              damping_block* __restrict blk, const double dt) {
+  constexpr std::size_t W = bond_lanes;
+  using T = bond_vec;
+  index_t a[W], b[W];
+  for (std::size_t i = 0; i < W; ++i) {
+    a[i] = g[i].a;
+    b[i] = g[i].b;
+  }
+  bool outside = false;
+  for (std::size_t i = 0; i < W; ++i) outside |= b[i] >= limit;
+  if (outside) [[unlikely]]
+    return false;
+  T xax, xay, xbx, xby, vax, vay, vbx, vby, wa{}, wb{};
+  for (std::size_t i = 0; i < W; ++i) {
+    xax[i] = x[a[i]].x(), xay[i] = x[a[i]].y(), xbx[i] = x[b[i]].x(), xby[i] = x[b[i]].y();
+    vax[i] = v[a[i]].x(), vay[i] = v[a[i]].y(), vbx[i] = v[b[i]].x(), vby[i] = v[b[i]].y();
+    if constexpr (Rot) wa[i] = om[a[i]], wb[i] = om[b[i]];
+  }
+  const T dx = xbx - xax, dy = xby - xay;
+  const T d2 = dx * dx + dy * dy;
+  T d;
+  for (std::size_t i = 0; i < W; ++i) d[i] = std::sqrt(d2[i]);
+  const T inv_d = 1.0 / d;
+  const T nx = dx * inv_d, ny = dy * inv_d;
+  const T h = 0.5 * d;
+  const T na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
+  const T ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
+  const T vs = tb - ta - h * (wa + wb), dw = wb - wa;
+  typename Law::state_type* s[W];
+  for (std::size_t i = 0; i < W; ++i) s[i] = &g[i].s;
+  auto l = Law::template gather<T, W>(s);
+  T fn;
+  law.template springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, d, vs, dw, dt, fn);
+  const auto broke = law.template breaks<T>(l.diameter, fn, l.fs);
+  bool any = false;
+  for (std::size_t i = 0; i < W; ++i) any |= broke[i] != 0;
+  if (any) [[unlikely]]
+    return false;
+  Law::template store<T, W>(s, l.fs, l.m);
+  T cn{}, cs{};
+  if constexpr (Viscous)
+    for (std::size_t i = 0; i < W; ++i) cn[i] = g[i].c.cn, cs[i] = g[i].c.cs;
+  const bond_terms<T> o =
+      bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fn, l.fs, l.m, cn, cs);
+  for (std::size_t i = 0; i < W; ++i)
+    scatter_bond<Rot, Implicit>(o, static_cast<int>(i), a[i], b[i], f, tq, blk);
+  return true;
+}
+#endif
+
+/// @brief The hot loop of the bond pass over bonds [q, last): eq 1-3, the loads and dashpots
+/// (eq 6-8) of every intact bond, in SIMD groups (bond_group) where the law allows. It returns
+/// at the first bond that is deferred (b >= limit) or that breaks (whose springs are updated,
+/// its loads not added, its event filled), or at `last`. A free function with
+/// restrict-qualified parameters and the law by value, so that the compiler keeps the law's
+/// constants and the bond's kinematics in registers across the stores.
+template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
+[[gnu::hot]] std::size_t bond_loop(const Law law, Rec* __restrict bonds, std::size_t q,
+                                   const std::size_t last, const std::size_t limit,
+                                   const vec2* __restrict x, const vec2* __restrict v,
+                                   const double* __restrict om, vec2* __restrict f,
+                                   double* __restrict tq, damping_block* __restrict blk,
+                                   const double dt, bond_event* __restrict ev) {
+  while (q < last) {
+#if defined(__GNUC__)
+    if constexpr (lane_law<Law>) {
+      if (q + bond_lanes <= last &&
+          bond_group<Rot, Viscous, Implicit>(law, bonds + q, limit, x, v, om, f, tq, blk, dt)) {
+        q += bond_lanes;
+        continue;
+      }
+    }
+#endif
+    // One bond. Plain scalars: Eigen's 2-vectors cost shuffles here. The pair order a < b and
+    // the chunk's bond range (a in [lo, hi)) are invariants of the caller, so only b is checked.
+    auto& bd = bonds[q];
+    const index_t a = bd.a, b = bd.b;
+    if (b >= limit) [[unlikely]]
+      return q;
+    const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
+    const double d = std::sqrt(dx * dx + dy * dy);
+    const double inv_d = 1.0 / d;
+    const double nx = dx * inv_d, ny = dy * inv_d;  // n; t = perp(n) = (-ny, nx)
+    const double vax = v[a].x(), vay = v[a].y(), vbx = v[b].x(), vby = v[b].y();
+    const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
+    double wa = 0, wb = 0;
+    if constexpr (Rot) wa = om[a], wb = om[b];
+    const double na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
+    const double ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
+    const bond::kinematics k{vec2(nx, ny), d, nb - na, tb - ta - h * (wa + wb), wb - wa};
+    const bond::force fr = law.update(bd.s, k, dt);
+    bool broke;
+    if constexpr (requires { law.fails(bd.s, fr); })
+      broke = law.fails(bd.s, fr);  // the cheap test; the crack is built only when it breaks
+    else
+      broke = law.check_failure(bd.s, fr).has_value();
+    if (broke) [[unlikely]] {
+      *ev = {d, nx, ny, fr};
+      return q;
+    }
+    double cn = 0, cs = 0;
+    if constexpr (Viscous) cn = bd.c.cn, cs = bd.c.cs;
+    const bond_terms<double> o = bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb,
+                                                               fr.fn, fr.fs, fr.m, cn, cs);
+    scatter_bond<Rot, Implicit>(o, 0, a, b, f, tq, blk);
+    ++q;
+  }
+  return last;
+}
+
 /// @brief The bond kernel on bonds [first, last): eq 1-3 for every intact bond, breakage
 /// (section 2.2) in the step where the strength is reached, the bond's loads and dashpots
-/// (eq 6-8). A bond whose a is outside [lo, hi) or whose b is outside [lo, limit) is not
-/// computed but appended to `deferred` (it would write outside this chunk's colour). Cracks go to
-/// `cracks` in bond order; a broken bond is marked b = a.
+/// (eq 6-8), by bond_loop. A bond whose a is outside [lo, hi) or whose b is outside [lo, limit)
+/// is not computed but appended to `deferred` (it would write outside this chunk's colour).
+/// Cracks go to `cracks` in bond order; a broken bond is marked b = a.
 template <class M>
 void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
                 std::size_t hi, std::size_t limit, std::vector<bond::crack>& cracks,
@@ -146,105 +377,34 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
     // at the start are v(-1/2) only for the integrator.
     const double dt = st.step == 0 ? 0.0 : sim.dt;
     constexpr bool rot = M::rotational;
-    constexpr bool viscous = M::damper::viscous;
-    constexpr bool implicit = M::implicit_damping;
-    // Raw pointers: the loads never alias the particle arrays, and telling the compiler so
-    // lets it keep the bond's kinematics in registers.
-    const vec2* __restrict x = p.x.data();
-    const vec2* __restrict v = p.v.data();
-    const double* __restrict om = nullptr;
-    double* __restrict tq = nullptr;
+    const double* om = nullptr;
+    double* tq = nullptr;
     if constexpr (rot) {
       om = p.rot.omega.data();
       tq = w.load.torque.data();
     }
-    vec2* __restrict f = w.load.f.data();
-    damping_block* __restrict blk = implicit ? w.load.block.data() : nullptr;
-    bond_record<M>* __restrict bonds = st.bonds.data();
-    // Plain scalars below: Eigen's 2-vectors cost shuffles here. The pair order a < b and the
-    // chunk's bond range (a in [lo, hi)) are invariants of the caller, so only b is checked.
+    damping_block* blk = M::implicit_damping ? w.load.block.data() : nullptr;
     (void)lo;
     (void)hi;
+    bond_event ev;
     for (std::size_t q = first; q < last; ++q) {
-      auto& bd = bonds[q];
-      const index_t a = bd.a, b = bd.b;
-      if (b >= limit) [[unlikely]] {
+      q = bond_loop<rot, M::damper::viscous, M::implicit_damping>(
+          law, st.bonds.data(), q, last, limit, p.x.data(), p.v.data(), om, w.load.f.data(), tq,
+          blk, dt, &ev);
+      if (q == last) break;
+      auto& bd = st.bonds[q];
+      if (bd.b >= limit) {
         deferred.push_back(q);
         continue;
       }
-      const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
-      const double d = std::sqrt(dx * dx + dy * dy);
-      const double inv_d = 1.0 / d;
-      const double nx = dx * inv_d, ny = dy * inv_d;  // n; t = perp(n) = (-ny, nx)
-      const double vax = v[a].x(), vay = v[a].y(), vbx = v[b].x(), vby = v[b].y();
-      const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
-      double wa = 0, wb = 0;
-      if constexpr (rot) wa = om[a], wb = om[b];
-      const double na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
-      const double ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
-      const bond::kinematics k{vec2(nx, ny), d, nb - na, tb - ta - h * (wa + wb), wb - wa};
-      const bond::force fr = law.update(bd.s, k, dt);
-      bool broke;
-      if constexpr (requires { law.fails(bd.s, fr); })
-        broke = law.fails(bd.s, fr);  // the cheap test; the crack is built only when it breaks
-      else
-        broke = law.check_failure(bd.s, fr).has_value();
-      if (broke) [[unlikely]] {
-        auto c = law.check_failure(bd.s, fr);
-        c->time = st.time;
-        c->step = st.step;
-        c->position = x[a] + h * vec2(nx, ny);
-        c->a = a;
-        c->b = b;
-        cracks.push_back(*c);
-        bd.b = bd.a;  // mark: a bond with a == b is dropped after the pass
-        continue;
-      }
-      // Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
-      // g_s = (-t, -h | t, -h), g_theta = (0, -1 | 0, 1).
-      double Fa_n = -fr.fn, Fa_t = -fr.fs, Fb_n = fr.fn, Fb_t = fr.fs;
-      double Ta = -h * fr.fs - fr.m, Tb = -h * fr.fs + fr.m;
-      if constexpr (viscous) {
-        const double cn = bd.c.cn, cs = bd.c.cs;
-        const double sa = -ta - h * wa, sb = tb - h * wb;  // shear parts of a and b
-        // The dashpots' forces at the current velocities (eq 6-7); with implicit damping the
-        // integrator takes each particle's own part at the new velocity through its block.
-        const double wn = nb - na, ws = sa + sb;
-        Fa_n += cn * wn;
-        Fb_n -= cn * wn;
-        Fa_t += cs * ws;
-        Ta += cs * h * ws;
-        Fb_t -= cs * ws;
-        Tb += cs * h * ws;
-        if constexpr (implicit) {
-          // The blocks c g g^T of both particles, t t^T = [ny^2, -nx ny; -nx ny, nx^2].
-          const double nxx = nx * nx, nyy = ny * ny, nxy = nx * ny;
-          const double bxx = cn * nxx + cs * nyy, byy = cn * nyy + cs * nxx, bxy = (cn - cs) * nxy;
-          const double csh = cs * h;
-          const double bxw = -csh * ny, byw = csh * nx, bww = csh * h;
-          damping_block& A = blk[a];
-          damping_block& B = blk[b];
-          // Rounded to float once, summed in float (core/particles.hpp).
-          const float fxx = static_cast<float>(bxx), fxy = static_cast<float>(bxy),
-                      fyy = static_cast<float>(byy);
-          A.xx += fxx, A.xy += fxy, A.yy += fyy;
-          B.xx += fxx, B.xy += fxy, B.yy += fyy;
-          if constexpr (rot) {
-            const float fxw = static_cast<float>(bxw), fyw = static_cast<float>(byw),
-                        fww = static_cast<float>(bww);
-            A.xw += fxw, A.yw += fyw, A.ww += fww;
-            B.xw -= fxw, B.yw -= fyw, B.ww += fww;
-          }
-        }
-      }
-      f[a].x() += Fa_n * nx - Fa_t * ny;
-      f[a].y() += Fa_n * ny + Fa_t * nx;
-      f[b].x() += Fb_n * nx - Fb_t * ny;
-      f[b].y() += Fb_n * ny + Fb_t * nx;
-      if constexpr (rot) {
-        tq[a] += Ta;
-        tq[b] += Tb;
-      }
+      auto c = law.check_failure(bd.s, ev.fr);
+      c->time = st.time;
+      c->step = st.step;
+      c->position = p.x[bd.a] + (0.5 * ev.d) * vec2(ev.nx, ev.ny);
+      c->a = bd.a;
+      c->b = bd.b;
+      cracks.push_back(*c);
+      bd.b = bd.a;  // mark: a bond with a == b is dropped after the pass
     }
   }
 }
