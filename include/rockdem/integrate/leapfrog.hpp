@@ -51,12 +51,103 @@ struct leapfrog {
   }
 
 private:
+  /// @brief The velocity increment of the implicit scheme (class comment) on numbers or lanes:
+  /// (M + 2 dt B) du = dt F divided through by M, by Cramer's rule (the matrix is similar to a
+  /// positive definite one). ci = dt / m, cj = dt / I; b* are the block's entries.
+  template <bool Rot, class T>
+  static void implicit_increment(const T& ci, const T& cj, const T& fx, const T& fy, const T& tq,
+                                 const T& bxx, const T& bxy, const T& byy, const T& bxw,
+                                 const T& byw, const T& bww, T& u0, T& u1, T& u2) {
+    if constexpr (Rot) {
+      const T r0 = ci * fx, r1 = ci * fy, r2 = cj * tq;
+      const T c2 = 2.0 * ci, d2 = 2.0 * cj;
+      const T a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a02 = c2 * bxw;
+      const T a10 = a01, a11 = 1.0 + c2 * byy, a12 = c2 * byw;
+      const T a20 = d2 * bxw, a21 = d2 * byw, a22 = 1.0 + d2 * bww;
+      const T c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22, c02 = a10 * a21 - a11 * a20;
+      const T inv_det = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
+      u0 = (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) * inv_det;
+      u1 = (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
+      u2 = (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
+    } else {
+      (void)cj, (void)tq, (void)bxw, (void)byw, (void)bww;
+      const T r0 = ci * fx, r1 = ci * fy;
+      const T c2 = 2.0 * ci;
+      const T a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a11 = 1.0 + c2 * byy;
+      const T inv_det = 1.0 / (a00 * a11 - a01 * a01);
+      u0 = (a11 * r0 - a01 * r1) * inv_det;
+      u1 = (a00 * r1 - a01 * r0) * inv_det;
+      u2 = T{};
+    }
+  }
+
+  /// @brief The instability detector's bookkeeping for particle i, whose step moved it
+  /// move_r / r radii: the division only where a new largest is found.
+  static void report_move(update_report& rep, std::size_t i, double move_r, double r) {
+    if (!(move_r <= rep.max_relative_move * r)) [[unlikely]] {  // also catches NaN
+      const double move = move_r / r;
+      if (!std::isfinite(move)) {
+        if (rep.finite) rep.worst = i;
+        rep.finite = false;
+      }
+      if (rep.finite) {
+        rep.max_relative_move = move;
+        rep.worst = i;
+      }
+    }
+  }
+
+#if defined(__GNUC__)
+  static constexpr std::size_t lanes = 2;
+  using vd = double __attribute__((vector_size(lanes * sizeof(double))));
+
+  /// @brief The implicit update of particles [i, i + lanes) at once, lane by lane the same
+  /// operations as the scalar loop (so the same bits).
+  template <bool Rot>
+  static void implicit_group(particle_store<Rot>& p, loads<Rot, true>& l, double dt, std::size_t i,
+                             update_report& rep) {
+    constexpr std::size_t W = lanes;
+    vd im, ij{}, fx, fy, tq{}, bxx, bxy, byy, bxw{}, byw{}, bww{};
+    for (std::size_t k = 0; k < W; ++k) {
+      const std::size_t j = i + k;
+      im[k] = p.inv_mass[j];
+      fx[k] = l.f[j].x(), fy[k] = l.f[j].y();
+      const damping_block& b = l.block[j];
+      bxx[k] = b.xx, bxy[k] = b.xy, byy[k] = b.yy;
+      if constexpr (Rot) {
+        ij[k] = p.rot.inv_inertia[j];
+        tq[k] = l.torque[j];
+        bxw[k] = b.xw, byw[k] = b.yw, bww[k] = b.ww;
+      }
+    }
+    const vd ci = dt * im, cj = dt * ij;
+    vd u0, u1, u2;
+    implicit_increment<Rot>(ci, cj, fx, fy, tq, bxx, bxy, byy, bxw, byw, bww, u0, u1, u2);
+    for (std::size_t k = 0; k < W; ++k) {
+      const std::size_t j = i + k;
+      p.v[j] += vec2(u0[k], u1[k]);
+      if constexpr (Rot) p.rot.omega[j] += u2[k];
+      p.x[j] += dt * p.v[j];
+      if constexpr (Rot) p.rot.theta[j] += dt * p.rot.omega[j];
+      const double r = p.r[j];
+      double move_r = dt * p.v[j].norm();
+      if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[j]) * r;
+      report_move(rep, j, move_r, r);
+    }
+  }
+#endif
+
   template <bool Local, bool Rot, bool Implicit>
   static update_report update(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
                               double local_alpha, std::size_t first, std::size_t last) {
     update_report rep;
     rep.worst = first;
-    for (std::size_t i = first; i < last; ++i) {
+    std::size_t i = first;
+#if defined(__GNUC__)
+    if constexpr (Implicit && !Local)
+      for (; i + lanes <= last; i += lanes) implicit_group(p, l, dt, i, rep);
+#endif
+    for (; i < last; ++i) {
       vec2 f = l.f[i];
       double tq = 0;
       if constexpr (Rot) tq = l.torque[i];
@@ -73,33 +164,13 @@ private:
         // not overshoot) and an isolated dashpot exactly implicit.
         const damping_block& b = l.block[i];
         const double ci = dt * im;
-        if constexpr (Rot) {
-          const double cj = dt * p.rot.inv_inertia[i];
-          const double r0 = ci * f.x(), r1 = ci * f.y(), r2 = cj * tq;
-          const double c2 = 2.0 * ci, d2 = 2.0 * cj;
-          const double bxx = b.xx, bxy = b.xy, byy = b.yy, bxw = b.xw, byw = b.yw, bww = b.ww;
-          const double a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a02 = c2 * bxw;
-          const double a10 = a01, a11 = 1.0 + c2 * byy, a12 = c2 * byw;
-          const double a20 = d2 * bxw, a21 = d2 * byw, a22 = 1.0 + d2 * bww;
-          // Cramer's rule; the matrix is similar to a positive definite one.
-          const double c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22,
-                       c02 = a10 * a21 - a11 * a20;
-          const double inv_det = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
-          const double u0 =
-              (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) * inv_det;
-          const double u1 =
-              (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
-          const double u2 =
-              (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
-          p.v[i] += vec2(u0, u1);
-          p.rot.omega[i] += u2;
-        } else {
-          const double r0 = ci * f.x(), r1 = ci * f.y();
-          const double c2 = 2.0 * ci;
-          const double a00 = 1.0 + c2 * b.xx, a01 = c2 * b.xy, a11 = 1.0 + c2 * b.yy;
-          const double inv_det = 1.0 / (a00 * a11 - a01 * a01);
-          p.v[i] += vec2(a11 * r0 - a01 * r1, a00 * r1 - a01 * r0) * inv_det;
-        }
+        double cj = 0;
+        if constexpr (Rot) cj = dt * p.rot.inv_inertia[i];
+        double u0, u1, u2;
+        implicit_increment<Rot>(ci, cj, f.x(), f.y(), tq, double{b.xx}, double{b.xy}, double{b.yy},
+                                double{b.xw}, double{b.yw}, double{b.ww}, u0, u1, u2);
+        p.v[i] += vec2(u0, u1);
+        if constexpr (Rot) p.rot.omega[i] += u2;
       } else {
         p.v[i] += (dt * im) * f;
         if constexpr (Rot) p.rot.omega[i] += dt * p.rot.inv_inertia[i] * tq;
@@ -107,21 +178,11 @@ private:
       p.x[i] += dt * p.v[i];
       if constexpr (Rot) p.rot.theta[i] += dt * p.rot.omega[i];
       // The step's move in radii, dt |v| / r + dt |w|, compared as dt |v| + dt |w| r against
-      // the largest so far times r: the division only where a new largest is found.
+      // the largest so far times r.
       const double r = p.r[i];
       double move_r = dt * p.v[i].norm();
       if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[i]) * r;
-      if (!(move_r <= rep.max_relative_move * r)) [[unlikely]] {  // also catches NaN
-        const double move = move_r / r;
-        if (!std::isfinite(move)) {
-          if (rep.finite) rep.worst = i;
-          rep.finite = false;
-        }
-        if (rep.finite) {
-          rep.max_relative_move = move;
-          rep.worst = i;
-        }
-      }
+      report_move(rep, i, move_r, r);
     }
     return rep;
   }
