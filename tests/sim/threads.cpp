@@ -9,6 +9,7 @@
 #include "../support/scenes.hpp"
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -17,7 +18,19 @@ namespace {
 using namespace rockdem_test;
 using M = rockdem::paper_model;
 
-rockdem::simulation<M> compressed_specimen(unsigned threads) {
+// The paper's bond law without its lane functions: the step then takes every bond one at a time
+// (sim/step.hpp, detail::lane_law), through the law's scalar update.
+struct one_at_a_time_beam : rockdem::bond::timoshenko_beam {
+  template <class T>
+  void springs(const T&, const T&, const T&, T&, T&, const T&, const T&, const T&, double,
+               T&) const = delete;
+};
+using Scalar = rockdem::model<one_at_a_time_beam>;
+static_assert(rockdem::detail::lane_law<M::bond_law>);
+static_assert(!rockdem::detail::lane_law<Scalar::bond_law>);
+
+template <class Model = M>
+rockdem::simulation<Model> compressed_specimen(unsigned threads) {
   const double w = 0.025, h = 0.05;
   const auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
                                           rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
@@ -33,12 +46,12 @@ rockdem::simulation<M> compressed_specimen(unsigned threads) {
   top.point = vec2(0.0, hi);
   top.normal = vec2(0.0, -1.0);
   top.velocity = vec2(0.0, -2.0);  // fast: cracks within a few hundred steps
-  rockdem::laws<M> law;
+  rockdem::laws<Model> law;
   law.bond.tensile_strength = 2e6;
   law.bond.shear_strength = 8e6;
   rockdem::settings cfg;
   cfg.threads = threads;
-  return rockdem::make_simulation<M>(in, {bottom, top}, law, cfg);
+  return rockdem::make_simulation<Model>(in, {bottom, top}, law, cfg);
 }
 
 }  // namespace
@@ -74,6 +87,44 @@ TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
   MESSAGE("after 900 steps: " << one.st.broken << " bonds broken, " << one.st.contacts.size()
                               << " contact candidates");
   CHECK(one.st.broken > 50);  // the run did exercise breakage
+}
+
+TEST_CASE("the SIMD bond groups give the same run as one bond at a time") {
+  // Groups of 2 bonds (4 with AVX) against the scalar loop, through breakage: the lanes do the
+  // scalar path's operations in the same order, so the runs agree bit for bit unless the
+  // compiler contracts multiply-adds (FMA), which it may do differently in the two paths.
+  auto grouped = compressed_specimen<M>(2);
+  auto single = compressed_specimen<Scalar>(2);
+  for (int block = 0; block < 4; ++block) {
+    rockdem::run(grouped, 150);
+    rockdem::run(single, 150);
+    REQUIRE(state_is_finite(grouped));
+#if defined(__FMA__)
+    const double tol = 1e-6;  // relative, in the positions, before the chaos of breakage grows
+    if (block > 0) break;
+#else
+    const double tol = 0.0;
+#endif
+    const auto& p = grouped.st.particles;
+    const auto& q = single.st.particles;
+    double worst = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      worst = std::max(worst, (p.x[i] - q.x[i]).norm() / p.r[i]);
+    CHECK(worst <= tol);
+    CHECK(grouped.st.bonds.size() == single.st.bonds.size());
+    CHECK(grouped.st.log.cracks.size() == single.st.log.cracks.size());
+#if !defined(__FMA__)
+    CHECK(p == q);
+    CHECK(grouped.st.log.cracks == single.st.log.cracks);
+    bool same_history = grouped.st.bonds.size() == single.st.bonds.size();
+    for (std::size_t k = 0; same_history && k < grouped.st.bonds.size(); ++k)
+      same_history = grouped.st.bonds[k].b == single.st.bonds[k].b &&
+                     grouped.st.bonds[k].s.fs == single.st.bonds[k].s.fs &&
+                     grouped.st.bonds[k].s.m == single.st.bonds[k].s.m;
+    CHECK(same_history);
+#endif
+  }
+  CHECK(grouped.st.broken > 50);
 }
 
 TEST_CASE("threads outside [1, 256] are refused by name") {

@@ -55,9 +55,11 @@ private:
   /// (M + 2 dt B) du = dt F divided through by M, by Cramer's rule (the matrix is similar to a
   /// positive definite one). ci = dt / m, cj = dt / I; b* are the block's entries.
   template <bool Rot, class T>
-  static void implicit_increment(const T& ci, const T& cj, const T& fx, const T& fy, const T& tq,
-                                 const T& bxx, const T& bxy, const T& byy, const T& bxw,
-                                 const T& byw, const T& bww, T& u0, T& u1, T& u2) {
+  [[gnu::always_inline]] static void implicit_increment(const T& ci, const T& cj, const T& fx,
+                                                        const T& fy, const T& tq, const T& bxx,
+                                                        const T& bxy, const T& byy, const T& bxw,
+                                                        const T& byw, const T& bww, T& u0, T& u1,
+                                                        T& u2) {
     if constexpr (Rot) {
       const T r0 = ci * fx, r1 = ci * fy, r2 = cj * tq;
       const T c2 = 2.0 * ci, d2 = 2.0 * cj;
@@ -104,8 +106,8 @@ private:
   /// @brief The implicit update of particles [i, i + lanes) at once, lane by lane the same
   /// operations as the scalar loop (so the same bits).
   template <bool Rot>
-  static void implicit_group(particle_store<Rot>& p, loads<Rot, true>& l, double dt, std::size_t i,
-                             update_report& rep) {
+  [[gnu::always_inline]] static void implicit_group(particle_store<Rot>& p, loads<Rot, true>& l,
+                                                    double dt, std::size_t i, update_report& rep) {
     constexpr std::size_t W = lanes;
     vd im, ij{}, fx, fy, tq{}, bxx, bxy, byy, bxw{}, byw{}, bww{};
     for (std::size_t k = 0; k < W; ++k) {

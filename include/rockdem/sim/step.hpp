@@ -149,9 +149,11 @@ struct bond_terms {
 /// Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
 /// g_s = (-t, -h | t, -h), g_theta = (0, -1 | 0, 1).
 template <bool Viscous, bool Implicit, class T>
-inline bond_terms<T> bond_loads(const T& nx, const T& ny, const T& h, const T& na, const T& nb,
-                                const T& ta, const T& tb, const T& wa, const T& wb, const T& fn,
-                                const T& fs, const T& m, const T& cn, const T& cs) {
+[[gnu::always_inline]] inline bond_terms<T> bond_loads(const T& nx, const T& ny, const T& h,
+                                                       const T& na, const T& nb, const T& ta,
+                                                       const T& tb, const T& wa, const T& wb,
+                                                       const T& fn, const T& fs, const T& m,
+                                                       const T& cn, const T& cs) {
   bond_terms<T> o{};
   T Fa_n = -fn, Fa_t = -fs, Fb_n = fn, Fb_t = fs;
   o.ta = -h * fs - m;
@@ -188,8 +190,9 @@ inline bond_terms<T> bond_loads(const T& nx, const T& ny, const T& h, const T& n
 /// @brief Add lane i of a bond's terms to its particles a and b. The block is rounded to float
 /// once and summed in float (core/particles.hpp).
 template <bool Rot, bool Implicit, class T>
-inline void scatter_bond(const bond_terms<T>& o, int i, index_t a, index_t b, vec2* __restrict f,
-                         double* __restrict tq, damping_block* __restrict blk) {
+[[gnu::always_inline]] inline void scatter_bond(const bond_terms<T>& o, int i, index_t a, index_t b,
+                                                vec2* __restrict f, double* __restrict tq,
+                                                damping_block* __restrict blk) {
   auto lane = [i](const T& v) -> double {
     if constexpr (std::is_same_v<T, double>)
       return v;
