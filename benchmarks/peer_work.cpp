@@ -19,7 +19,10 @@
 // sanity figures as common/check_final.py (max |u|, mean dy of the top and bottom 1 mm layers,
 // mean |dx|, NaN count). `--final FILE` writes the final `id x y r` table for the peers'
 // check_final.py and count_contacts.py; `contacts` is counted here with their definition
-// (pairs that overlap at the end and are not in the bond list).
+// (pairs that overlap at the end and are not in the bond list). `--order rows` (the default)
+// renumbers the disks by rows before the run (`hilbert`: along a Hilbert curve), as LAMMPS
+// sorts its atoms; the files' random order (`--order file`) leaves bonded neighbours far apart
+// in the chunk plan. The final table keeps the files' ids either way.
 
 #include <rockdem/core/error.hpp>
 #include <rockdem/io/atomic_file.hpp>
@@ -29,6 +32,7 @@
 #include <rockdem/sim/build.hpp>
 #include <rockdem/sim/step.hpp>
 #include <rockdem/sim/time_step.hpp>
+#include <rockdem/specimen/constructive_packing.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -60,6 +64,7 @@ struct parameters {
   std::int64_t threads = 1;
   std::int64_t steps = 6000;  // the README's "about 6000 steps" (LAMMPS' count)
   std::string final_file;     // empty: not written
+  std::string order = "rows";
 };
 
 io::options make_options(parameters& p) {
@@ -71,7 +76,11 @@ io::options make_options(parameters& p) {
          "the peers' common folder (packing_2d.txt, bonds_2d.txt, packing_2d.json)")
       .integer("threads", p.threads, 1, 256, "worker threads of the step (settings::threads)")
       .integer("steps", p.steps, 1, 1'000'000'000, "time steps to time")
-      .text("final", p.final_file, "write the final 'id x y r' table to this file (optional)");
+      .text("final", p.final_file, "write the final 'id x y r' table to this file (optional)")
+      .choice("order", p.order, {"rows", "hilbert", "file"},
+              "particle numbering for the run: 'rows' (rows two diameters high, each along x, "
+              "as the paper-size packings come), 'hilbert' (specimen::spatial_order) or 'file' "
+              "(the ids of packing_2d.txt, in random order)");
   return o;
 }
 
@@ -177,7 +186,30 @@ int run(const parameters& p) {
                           ": not a directory (the peers' common folder, e.g. "
                           "/work/shared/peers/common)");
   double width = 0, height = 0;
-  const specimen_input in = read_common(dir, width, height);
+  specimen_input in = read_common(dir, width, height);
+  // id[k]: the common files' id of rockdem's particle k.
+  std::vector<index_t> id(in.r.size());
+  for (std::size_t k = 0; k < id.size(); ++k) id[k] = static_cast<index_t>(k);
+  if (p.order != "file") {
+    // The files number the disks in random order, so bonded neighbours are far apart in memory
+    // and in the step's chunk plan (sim/parallel.hpp): nearly every bond would be deferred to
+    // the serial pass. Renumbered by rows (or along a Hilbert curve), neighbours are near in
+    // index, as LAMMPS sorts its atoms spatially.
+    specimen::packing pk;
+    pk.x = in.x, pk.y = in.y, pk.r = in.r, pk.bonds = in.bonds;
+    if (p.order == "hilbert") {
+      id = specimen::spatial_order(pk);
+    } else {
+      double rsum = 0;
+      for (double r : in.r) rsum += r;
+      const double row = 4.0 * rsum / static_cast<double>(in.r.size());  // two mean diameters
+      const double y0 = *std::min_element(in.y.begin(), in.y.end());
+      auto key = [&](index_t i) { return std::pair{std::floor((in.y[i] - y0) / row), in.x[i]}; };
+      std::stable_sort(id.begin(), id.end(), [&](index_t a, index_t b) { return key(a) < key(b); });
+    }
+    specimen::detail::permute(pk, id);
+    in.x = pk.x, in.y = pk.y, in.r = pk.r, in.bonds = pk.bonds;
+  }
 
   const lab::paper_parameters paper;  // Table 2, Case 1
   settings cfg = paper.make_settings();
@@ -203,6 +235,13 @@ int run(const parameters& p) {
   }
   const std::size_t n = sim.st.particles.size();
   const std::size_t bonds0 = sim.st.bonds.size();
+  {
+    const auto plan = parallel::plan_chunks(n, sim.chunk);
+    std::size_t far = 0;
+    for (const auto& bd : sim.st.bonds) far += bd.b >= plan.limit(bd.a / plan.size);
+    std::fprintf(stderr, "chunk plan: %zu chunks of %zu disks; %zu of %zu bonds run serially\n",
+                 plan.count, plan.size, far, bonds0);
+  }
 
   const std::uint64_t rebuilds0 = sim.st.rebuilds;
   const auto t0 = std::chrono::steady_clock::now();
@@ -229,8 +268,11 @@ int run(const parameters& p) {
     std::string table = "# rockdem final state after " + std::to_string(p.steps) +
                         " steps, SI units: id x[m] y[m] r[m]\n";
     char buf[128];
+    std::vector<std::size_t> at(n);  // rockdem's index of the files' id i
+    for (std::size_t k = 0; k < n; ++k) at[id[k]] = k;
     for (std::size_t i = 0; i < n; ++i) {
-      std::snprintf(buf, sizeof buf, "%zu %.10e %.10e %.10e\n", i, x[i].x(), x[i].y(), r[i]);
+      const std::size_t k = at[i];
+      std::snprintf(buf, sizeof buf, "%zu %.10e %.10e %.10e\n", i, x[k].x(), x[k].y(), r[k]);
       table += buf;
     }
     io::write_file_atomically(p.final_file, table);

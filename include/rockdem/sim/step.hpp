@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <type_traits>
@@ -683,8 +684,22 @@ void pair_passes(simulation<M>& sim) {
   w.deferred_bonds.resize(plan.count);
   w.deferred_contacts.resize(plan.count);
   parallel::thread_pool& pool = w.pool.get(sim.config.threads);
+  // The step's passes (all of them) with several threads time each chunk, and the next step
+  // splits every colour by those times: the pair counts miss what a pair costs (a candidate
+  // contact that does not touch, one that does, a bond, a platen contact).
+  constexpr bool timed = do_bonds && do_contacts && do_walls;
+  [[maybe_unused]] const bool measure = pool.size() > 1;
+  [[maybe_unused]] bool measured = false;
+  if constexpr (timed) {
+    if (measure && w.chunk_ns.size() != plan.count) w.chunk_ns.assign(plan.count, 0.0);
+    measured = measure &&
+               std::all_of(w.chunk_ns.begin(), w.chunk_ns.end(), [](double ns) { return ns > 0; });
+  }
   for (std::size_t color = 0; color < parallel::chunk_plan::colors; ++color) {
     auto chunk = [&](std::size_t c) {
+      [[maybe_unused]] std::chrono::steady_clock::time_point t0;
+      if constexpr (timed)
+        if (measure) t0 = std::chrono::steady_clock::now();
       const std::size_t lo = plan.begin(c), hi = plan.end(c), limit = plan.limit(c);
       if constexpr (Zero)
         if (color == 0) w.load.zero(lo, limit);
@@ -697,15 +712,26 @@ void pair_passes(simulation<M>& sim) {
       if constexpr (do_walls)
         for (std::size_t wi = 0; wi < walls; ++wi)
           wall_range(sim, w.wall_at[wi * stride + c], w.wall_at[wi * stride + c + 1]);
+      if constexpr (timed)
+        if (measure) {
+          const double ns = std::max(
+              1.0, static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                           std::chrono::steady_clock::now() - t0)
+                                           .count()));
+          double& avg = w.chunk_ns[c];
+          avg = avg > 0 ? 0.5 * (avg + ns) : ns;
+        }
     };
-    auto weight = [&](std::size_t c) {
+    auto weight = [&](std::size_t c) -> double {
+      if constexpr (timed)
+        if (measured) return w.chunk_ns[c];
       std::size_t k = 0;
       if constexpr (do_bonds) k += w.bond_at[c + 1] - w.bond_at[c];
       if constexpr (do_contacts) k += w.contact_at[c + 1] - w.contact_at[c];
       if constexpr (do_walls)  // a platen contact costs about three bonds (the Hertz inversion)
         for (std::size_t wi = 0; wi < walls; ++wi)
           k += 3 * (w.wall_at[wi * stride + c + 1] - w.wall_at[wi * stride + c]);
-      return k;
+      return static_cast<double>(k);
     };
     parallel::for_each_chunk(pool, plan, color, chunk, weight);
   }

@@ -1053,15 +1053,13 @@ inline std::uint64_t hilbert_index(std::uint64_t side, std::uint64_t x, std::uin
 
 }  // namespace detail
 
-/// @brief Renumber the particles along a Hilbert curve over cells of the mean diameter, so that
-/// particles close in space are close in memory (ties keep the packing's order). The packing
-/// itself is unchanged: the same disks and the same bonds, renumbered (bonds i < j, sorted).
-/// pack() numbers the disks in the order it places them (corners, edges, then the front moving
-/// inwards), which keeps neighbours within about one front length of each other; this order
-/// keeps most of them within a few cells' worth of particles.
-inline void sort_spatially(packing& pk) {
+/// @brief The Hilbert-curve order of sort_spatially without applying it: entry k is the index
+/// of the particle that goes to position k (cells of two mean radii).
+inline std::vector<index_t> spatial_order(const packing& pk) {
   const std::size_t n = pk.r.size();
-  if (n < 2) return;
+  std::vector<index_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<index_t>(k);
+  if (n < 2) return order;
   double rsum = 0;
   for (double r : pk.r) rsum += r;
   const double h = 2.0 * rsum / static_cast<double>(n);
@@ -1079,9 +1077,19 @@ inline void sort_spatially(packing& pk) {
     key[i] = {detail::hilbert_index(side, cx, cy), static_cast<index_t>(i)};
   }
   std::sort(key.begin(), key.end());
-  std::vector<index_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = key[k].second;
-  detail::permute(pk, order);
+  return order;
+}
+
+/// @brief Renumber the particles along a Hilbert curve over cells of the mean diameter, so that
+/// particles close in space are close in memory (ties keep the packing's order). The packing
+/// itself is unchanged: the same disks and the same bonds, renumbered (bonds i < j, sorted).
+/// pack() numbers the disks in the order it places them (corners, edges, then the front moving
+/// inwards), which keeps neighbours within about one front length of each other; this order
+/// keeps most of them within a few cells' worth of particles.
+inline void sort_spatially(packing& pk) {
+  if (pk.r.size() < 2) return;
+  detail::permute(pk, spatial_order(pk));
 }
 
 /// @brief Porosity, coordination, fewest contacts and largest overlap of a packing.
