@@ -54,6 +54,17 @@ rockdem::simulation<Model> compressed_specimen(unsigned threads) {
   return rockdem::make_simulation<Model>(in, {bottom, top}, law, cfg);
 }
 
+// The same bonds, in the same order, with the same spring history (fs, m).
+template <class A, class B>
+bool same_bond_history(const A& x, const B& y) {
+  if (x.st.bonds.size() != y.st.bonds.size()) return false;
+  for (std::size_t k = 0; k < x.st.bonds.size(); ++k) {
+    const auto &p = x.st.bonds[k], &q = y.st.bonds[k];
+    if (p.a != q.a || p.b != q.b || p.s.fs != q.s.fs || p.s.m != q.s.m) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
@@ -75,12 +86,7 @@ TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
     CHECK(one.st.contacts.size() == three.st.contacts.size());
     CHECK(one.st.log.cracks == two.st.log.cracks);
     CHECK(one.st.log.cracks == three.st.log.cracks);
-    bool same_history = one.st.bonds.size() == three.st.bonds.size();
-    for (std::size_t k = 0; same_history && k < one.st.bonds.size(); ++k)
-      same_history = one.st.bonds[k].a == three.st.bonds[k].a &&
-                     one.st.bonds[k].s.fs == three.st.bonds[k].s.fs &&
-                     one.st.bonds[k].s.m == three.st.bonds[k].s.m;
-    CHECK(same_history);
+    CHECK(same_bond_history(one, three));
     for (std::size_t k = 0; k < one.st.walls.size(); ++k)
       CHECK(one.st.walls[k].force == two.st.walls[k].force);
   }
@@ -116,12 +122,7 @@ TEST_CASE("the SIMD bond groups give the same run as one bond at a time") {
 #if !defined(__FMA__)
     CHECK(p == q);
     CHECK(grouped.st.log.cracks == single.st.log.cracks);
-    bool same_history = grouped.st.bonds.size() == single.st.bonds.size();
-    for (std::size_t k = 0; same_history && k < grouped.st.bonds.size(); ++k)
-      same_history = grouped.st.bonds[k].b == single.st.bonds[k].b &&
-                     grouped.st.bonds[k].s.fs == single.st.bonds[k].s.fs &&
-                     grouped.st.bonds[k].s.m == single.st.bonds[k].s.m;
-    CHECK(same_history);
+    CHECK(same_bond_history(grouped, single));
 #endif
   }
   CHECK(grouped.st.broken > 50);

@@ -83,6 +83,20 @@ private:
     }
   }
 
+  /// @brief x += dt v (and theta += dt w) for particle i at its new velocity, and the instability
+  /// detector's bookkeeping: the step's move in radii, dt |v| / r + dt |w|, compared as
+  /// dt |v| + dt |w| r against the largest so far times r.
+  template <bool Rot>
+  [[gnu::always_inline]] static void move(particle_store<Rot>& p, std::size_t i, double dt,
+                                          update_report& rep) {
+    p.x[i] += dt * p.v[i];
+    if constexpr (Rot) p.rot.theta[i] += dt * p.rot.omega[i];
+    const double r = p.r[i];
+    double move_r = dt * p.v[i].norm();
+    if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[i]) * r;
+    report_move(rep, i, move_r, r);
+  }
+
   /// @brief The instability detector's bookkeeping for particle i, whose step moved it
   /// move_r / r radii: the division only where a new largest is found.
   static void report_move(update_report& rep, std::size_t i, double move_r, double r) {
@@ -129,12 +143,7 @@ private:
       const std::size_t j = i + k;
       p.v[j] += vec2(u0[k], u1[k]);
       if constexpr (Rot) p.rot.omega[j] += u2[k];
-      p.x[j] += dt * p.v[j];
-      if constexpr (Rot) p.rot.theta[j] += dt * p.rot.omega[j];
-      const double r = p.r[j];
-      double move_r = dt * p.v[j].norm();
-      if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[j]) * r;
-      report_move(rep, j, move_r, r);
+      move(p, j, dt, rep);
     }
   }
 #endif
@@ -177,14 +186,7 @@ private:
         p.v[i] += (dt * im) * f;
         if constexpr (Rot) p.rot.omega[i] += dt * p.rot.inv_inertia[i] * tq;
       }
-      p.x[i] += dt * p.v[i];
-      if constexpr (Rot) p.rot.theta[i] += dt * p.rot.omega[i];
-      // The step's move in radii, dt |v| / r + dt |w|, compared as dt |v| + dt |w| r against
-      // the largest so far times r.
-      const double r = p.r[i];
-      double move_r = dt * p.v[i].norm();
-      if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[i]) * r;
-      report_move(rep, i, move_r, r);
+      move(p, i, dt, rep);
     }
     return rep;
   }
