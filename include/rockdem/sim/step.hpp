@@ -622,10 +622,23 @@ void ensure_pair_order(simulation<M>& sim) {
   }
 }
 
-/// @brief First element of each chunk in a list sorted by a.
+/// @brief First element of each chunk in a list sorted by a. The offsets of the last step are
+/// kept when they still are the partition points (two neighbours per chunk to read, all
+/// independent loads); else each is found by binary search. With several threads the list's
+/// records were last written by the chunk's own thread, so each probe of a search is a miss to
+/// the other core: 49 searches cost about 4 us a step on the paper's specimen.
 template <class List>
 void chunk_offsets(const List& list, const parallel::chunk_plan& plan,
                    std::vector<std::size_t>& at) {
+  if (at.size() == plan.count + 1 && at[plan.count] == list.size()) {
+    bool valid = true;
+    for (std::size_t c = 0; c < plan.count && valid; ++c) {
+      const std::size_t k = at[c], lo = plan.begin(c);
+      valid = k <= at[c + 1] && (k == list.size() || list[k].a >= lo) &&
+              (k == 0 || list[k - 1].a < lo);
+    }
+    if (valid) return;
+  }
   at.resize(plan.count + 1);
   auto it = list.begin();
   for (std::size_t c = 0; c < plan.count; ++c) {
