@@ -3,12 +3,16 @@
 // integration: with explicit dashpots, the same work as ../shared/tools/lean-bond-loop.cpp;
 // with the default semi-implicit ones, which allow a 9x longer step); the bond kernel and
 // contact detection. Each at 1 and 2 threads (real time). items_per_second = particle-steps per
-// second.
+// second. PaperSpecimenThreadScaling times 1 against 2 threads in alternating bursts.
 
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
 
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
 
 namespace {
 
@@ -106,6 +110,49 @@ BENCHMARK(PaperSpecimenBondStepSemiImplicit)
     ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
+
+// Two threads against one in one process: a 1-thread and a 2-thread copy of the intact
+// specimen stepped in alternating bursts of 50 steps, so that the machine's drift (up to 40%
+// between minutes on a shared VM) hits both alike; `speedup` is the median over the iterations
+// of the 1-thread burst's time over the 2-thread burst's. Separate runs of
+// PaperSpecimenFullStep/1 and /2 minutes apart give ratios from 1.5 to 2.2 on the same build.
+// The two copies must end bit-identical (else the benchmark fails).
+void PaperSpecimenThreadScaling(benchmark::State& state) {
+  using clock = std::chrono::steady_clock;
+  constexpr int burst = 50;
+  auto one = paper_test<paper_model>(1);
+  auto two = one;
+  two.sim.config.threads = 2;
+  for (int k = 0; k < burst; ++k) step(one.sim), step(two.sim);
+  std::vector<double> t1, t2, ratio;
+  for (auto _ : state) {
+    const auto a = clock::now();
+    for (int k = 0; k < burst; ++k) step(one.sim);
+    const auto b = clock::now();
+    for (int k = 0; k < burst; ++k) step(two.sim);
+    const auto c = clock::now();
+    t1.push_back(std::chrono::duration<double, std::micro>(b - a).count() / burst);
+    t2.push_back(std::chrono::duration<double, std::micro>(c - b).count() / burst);
+    ratio.push_back(t1.back() / t2.back());
+  }
+  if (one.sim.st.particles.x != two.sim.st.particles.x || one.sim.st.step != two.sim.st.step) {
+    state.SkipWithError("the 1- and 2-thread runs differ");
+    return;
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  const double n = static_cast<double>(one.sim.st.particles.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * burst * n));
+  state.counters["particles"] = n;
+  state.counters["us_per_step_1_thread"] = median(t1);
+  state.counters["us_per_step_2_threads"] = median(t2);
+  state.counters["speedup"] = median(ratio);
+  state.counters["speedup_min"] = ratio.empty() ? 0.0 : *std::min_element(ratio.begin(), ratio.end());
+  state.counters["speedup_max"] = ratio.empty() ? 0.0 : *std::max_element(ratio.begin(), ratio.end());
+}
+BENCHMARK(PaperSpecimenThreadScaling)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // The bond kernel alone (forces and dashpots, no integration).
 void BondKernel(benchmark::State& state) {
