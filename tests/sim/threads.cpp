@@ -149,3 +149,45 @@ TEST_CASE("an exception in a worker thread reaches the caller") {
   sum = part[0] + part[1];
   CHECK(sum == 3);  // the pool still works after an error
 }
+
+TEST_CASE("the threads' shares cover every chunk and every particle exactly once") {
+  namespace par = rockdem::parallel;
+  for (unsigned T : {1u, 2u, 3u, 4u}) {
+    par::thread_pool pool(T);
+    CAPTURE(T);
+    // Chunks of a colour: two threads take them from both ends, more by weight.
+    const par::chunk_plan plan = par::plan_chunks(9572, 192);
+    for (std::size_t color = 0; color < par::chunk_plan::colors; ++color)
+      for (int rep = 0; rep < 50; ++rep) {
+        std::vector<int> seen(plan.count, 0);
+        par::for_each_chunk(
+            pool, plan, color, [&](std::size_t c) { ++seen[c]; },
+            [](std::size_t c) { return static_cast<double>(c % 7); });
+        for (std::size_t c = 0; c < plan.count; ++c)
+          REQUIRE(seen[c] == (c % par::chunk_plan::colors == color ? 1 : 0));
+      }
+    // Particle blocks: contiguous parts in ascending order, each index once.
+    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{511}, std::size_t{512},
+                          std::size_t{513}, std::size_t{9572}, std::size_t{100003}})
+      for (int rep = 0; rep < 20; ++rep) {
+        CAPTURE(n);
+        const std::size_t m = par::block_count(n, T);
+        std::vector<std::pair<std::size_t, std::size_t>> part(m, {1, 0});
+        std::vector<int> calls(m, 0);
+        const std::size_t parts =
+            par::for_each_block(pool, n, [&](std::size_t k, std::size_t b, std::size_t e) {
+              part[k] = {b, e};
+              ++calls[k];
+            });
+        REQUIRE(parts == m);
+        std::size_t next = 0;
+        for (std::size_t k = 0; k < m; ++k) {
+          REQUIRE(calls[k] == 1);
+          REQUIRE(part[k].first == next);
+          REQUIRE(part[k].second >= part[k].first);
+          next = part[k].second;
+        }
+        REQUIRE(next == n);
+      }
+  }
+}

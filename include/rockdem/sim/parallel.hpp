@@ -203,9 +203,41 @@ private:
   std::unique_ptr<thread_pool> pool_;
 };
 
-/// @brief Call f(c) for every chunk c of colour `color` (c = color, color + colors, ...),
-/// spread over the pool's threads by contiguous runs of equal weight (`weight(c)`, e.g. the
-/// chunk's pair count). The split affects only who computes, never the result.
+namespace detail {
+
+/// @brief Two threads share items [0, m): thread 0 takes them one at a time from the front,
+/// thread 1 from the back, until they meet; take(k) is called once for every k. Where they meet
+/// follows the threads' speeds in this very call, so a thread slowed by the machine (a virtual
+/// CPU that shares its core with another guest: 1.5x slower for minutes here) gets less work
+/// instead of holding the other at the join, and each thread keeps nearly the same items from
+/// one call to the next (the front, the back), so their data stay in its cache. Each take is one
+/// compare-and-swap on a line both threads write (about 70 ns here).
+template <class Take>
+void two_ended(thread_pool& pool, std::size_t m, Take&& take) {
+  // front in the low 32 bits, back in the high 32 bits; m < 2^32 (at most n / 512 items).
+  std::atomic<std::uint64_t> ends{static_cast<std::uint64_t>(m) << 32};
+  auto job = [&](unsigned t) {
+    std::uint64_t e = ends.load(std::memory_order_relaxed);
+    for (;;) {
+      const std::uint64_t front = e & 0xffffffffu, back = e >> 32;
+      if (front >= back) return;
+      const std::uint64_t next = t == 0 ? e + 1 : e - (std::uint64_t{1} << 32);
+      // The exchange only hands out indices (each exactly once): the items' data are ordered by
+      // the pool's join, so relaxed order suffices.
+      if (!ends.compare_exchange_weak(e, next, std::memory_order_relaxed)) continue;
+      take(static_cast<std::size_t>(t == 0 ? front : back - 1));
+      e = ends.load(std::memory_order_relaxed);
+    }
+  };
+  pool.run(job);
+}
+
+}  // namespace detail
+
+/// @brief Call f(c) for every chunk c of colour `color` (c = color, color + colors, ...) on the
+/// pool's threads. Two threads share the colour's chunks from both ends (detail::two_ended);
+/// more threads get contiguous runs of equal weight (`weight(c)`, e.g. the chunk's pair count
+/// or its measured time). Who computes a chunk never changes the result.
 template <class F, class W>
 void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color, F&& f,
                     W&& weight) {
@@ -214,13 +246,19 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
     for (std::size_t c = color; c < plan.count; c += chunk_plan::colors) f(c);
     return;
   }
-  // Boundaries of equal cumulative weight (at most 64 chunks: 16 per colour).
+  // At most 64 chunks per colour (plan_chunks makes at most 256).
   std::array<std::size_t, 64> chunks{};
   std::size_t m = 0;
+  for (std::size_t c = color; c < plan.count; c += chunk_plan::colors) chunks[m++] = c;
+  if (T == 2) {
+    detail::two_ended(pool, m, [&](std::size_t k) { f(chunks[k]); });
+    return;
+  }
+  std::array<double, 64> wk{};
   double total = 0;
-  for (std::size_t c = color; c < plan.count; c += chunk_plan::colors) {
-    chunks[m++] = c;
-    total += static_cast<double>(weight(c)) + 1.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    wk[k] = static_cast<double>(weight(chunks[k])) + 1.0;
+    total += wk[k];
   }
   std::array<std::size_t, 257> first{};
   std::fill(first.begin(), first.begin() + T + 1, m);
@@ -230,12 +268,11 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
     double acc = 0;
     unsigned t = 1;
     for (std::size_t k = 0; k < m && t < T; ++k) {
-      const double wk = static_cast<double>(weight(chunks[k])) + 1.0;
-      while (t < T && acc + wk >= total * t / T) {
+      while (t < T && acc + wk[k] >= total * t / T) {
         const double target = total * t / T;
-        first[t++] = target - acc < acc + wk - target ? k : k + 1;
+        first[t++] = target - acc < acc + wk[k] - target ? k : k + 1;
       }
-      acc += wk;
+      acc += wk[k];
     }
   }
   auto job = [&](unsigned t) {
@@ -244,16 +281,37 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
   pool.run(job);
 }
 
-/// @brief Call f(t, begin, end) on contiguous particle ranges, range t on thread t.
+/// @brief The number of parts for_each_block makes of n items on T threads.
+inline std::size_t block_count(std::size_t n, unsigned T) {
+  if (T <= 1 || n == 0) return 1;
+  const std::size_t size = std::max<std::size_t>(512, (n + 63) / 64);
+  return (n + size - 1) / size;
+}
+
+/// @brief Cut [0, n) into parts of consecutive indices, in ascending order, and call
+/// f(k, begin, end) for each part k on the pool's threads: one part with one thread; with more,
+/// blocks of max(512, n / 64) (shared from both ends with two threads, detail::two_ended; in
+/// equal contiguous runs with more). Returns the number of parts, so that per-part results can
+/// be merged in index order whoever computed them.
 template <class F>
-void for_each_range(thread_pool& pool, std::size_t n, F&& f) {
+std::size_t for_each_block(thread_pool& pool, std::size_t n, F&& f) {
   const unsigned T = pool.size();
-  if (T == 1) {
-    f(0u, std::size_t{0}, n);
-    return;
+  if (T == 1 || n == 0) {
+    f(std::size_t{0}, std::size_t{0}, n);
+    return 1;
   }
-  auto job = [&](unsigned t) { f(t, n * t / T, n * (t + 1) / T); };
-  pool.run(job);
+  const std::size_t size = std::max<std::size_t>(512, (n + 63) / 64);
+  const std::size_t m = block_count(n, T);
+  auto block = [&](std::size_t k) { f(k, k * size, std::min(n, (k + 1) * size)); };
+  if (T == 2) {
+    detail::two_ended(pool, m, block);
+  } else {
+    auto job = [&](unsigned t) {
+      for (std::size_t k = m * t / T; k < m * (t + 1) / T; ++k) block(k);
+    };
+    pool.run(job);
+  }
+  return m;
 }
 
 }  // namespace rockdem::parallel

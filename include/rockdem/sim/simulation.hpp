@@ -104,7 +104,7 @@ struct scratch {
   std::vector<std::vector<bond::crack>> chunk_cracks;
   std::vector<std::vector<std::size_t>> deferred_bonds, deferred_contacts;
   /// Measured time of each chunk's loads in the step's last passes, ns (smoothed), with more
-  /// than one thread: the weights that split a colour between the threads. Who computes a
+  /// than two threads: the weights that split a colour between the threads. Who computes a
   /// chunk never changes the result, so timing it cannot either.
   std::vector<double> chunk_ns;
   std::uint64_t checked_step = ~std::uint64_t{0};  ///< step whose list order was last verified

@@ -111,14 +111,14 @@ bool needs_rebuild(simulation<M>& sim) {
     const auto& st = sim.st;
     const vec2* x = st.particles.x.data();
     const vec2* x0 = st.x_at_rebuild.data();
-    std::array<double, 257> part{};
-    parallel::for_each_range(sim.work.pool.get(sim.config.threads), st.particles.size(),
-                             [&](unsigned t, std::size_t b, std::size_t e) {
-                               double d2 = 0;
-                               for (std::size_t i = b; i < e; ++i)
-                                 d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
-                               part[t] = d2;
-                             });
+    parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
+    const std::size_t n = st.particles.size();
+    std::vector<double> part(parallel::block_count(n, pool.size()), 0.0);
+    parallel::for_each_block(pool, n, [&](std::size_t k, std::size_t b, std::size_t e) {
+      double d2 = 0;
+      for (std::size_t i = b; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
+      part[k] = d2;
+    });
     const double dmax = std::sqrt(*std::max_element(part.begin(), part.end()));
     double wmax = 0;
     for (std::size_t k = 0; k < st.walls.size(); ++k)
@@ -697,11 +697,12 @@ void pair_passes(simulation<M>& sim) {
   w.deferred_bonds.resize(plan.count);
   w.deferred_contacts.resize(plan.count);
   parallel::thread_pool& pool = w.pool.get(sim.config.threads);
-  // The step's passes (all of them) with several threads time each chunk, and the next step
-  // splits every colour by those times: the pair counts miss what a pair costs (a candidate
-  // contact that does not touch, one that does, a bond, a platen contact).
+  // The step's passes (all of them) with more than two threads time each chunk, and the next
+  // step splits every colour by those times: the pair counts miss what a pair costs (a candidate
+  // contact that does not touch, one that does, a bond, a platen contact). Two threads share
+  // each colour from both ends instead (parallel::for_each_chunk), which needs no weights.
   constexpr bool timed = do_bonds && do_contacts && do_walls;
-  [[maybe_unused]] const bool measure = pool.size() > 1;
+  [[maybe_unused]] const bool measure = pool.size() > 2;
   [[maybe_unused]] bool measured = false;
   if constexpr (timed) {
     if (measure && w.chunk_ns.size() != plan.count) w.chunk_ns.assign(plan.count, 0.0);
@@ -814,14 +815,14 @@ integrate::update_report advance_all(simulation<M>& sim) {
   const double alpha = sim.law.damper.local_factor();
   if constexpr (range_integrator<I, decltype(p), decltype(l)>) {
     parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
-    std::array<integrate::update_report, 257> part{};
-    const unsigned T = pool.size();
-    parallel::for_each_range(pool, p.size(), [&](unsigned t, std::size_t b, std::size_t e) {
-      part[t] = I::advance(p, l, sim.dt, alpha, b, e);
-    });
+    std::vector<integrate::update_report> part(parallel::block_count(p.size(), pool.size()));
+    const std::size_t parts =
+        parallel::for_each_block(pool, p.size(), [&](std::size_t k, std::size_t b, std::size_t e) {
+          part[k] = I::advance(p, l, sim.dt, alpha, b, e);
+        });
     integrate::update_report rep = part[0];
-    for (unsigned t = 1; t < T; ++t) {
-      const auto& q = part[t];
+    for (std::size_t k = 1; k < parts; ++k) {
+      const auto& q = part[k];
       if (!rep.finite) break;
       if (!q.finite || q.max_relative_move > rep.max_relative_move) rep = q;
     }
