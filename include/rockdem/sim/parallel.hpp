@@ -205,27 +205,32 @@ private:
 
 namespace detail {
 
-/// @brief Two threads share items [0, m): thread 0 takes them one at a time from the front,
-/// thread 1 from the back, until they meet; take(k) is called once for every k. Where they meet
-/// follows the threads' speeds in this very call, so a thread slowed by the machine (a virtual
-/// CPU that shares its core with another guest: 1.5x slower for minutes here) gets less work
-/// instead of holding the other at the join, and each thread keeps nearly the same items from
-/// one call to the next (the front, the back), so their data stay in its cache. Each take is one
-/// compare-and-swap on a line both threads write (about 70 ns here).
+/// @brief Two threads share items [0, m): thread 0 takes them from the front, thread 1 from the
+/// back, until they meet; take(k) is called once for every k. Each grab takes a third of what
+/// is left (at least one item), so a phase costs about 2 log(m) grabs and the last ones are
+/// single items. Where they meet follows the threads' speeds in this very call, so a thread
+/// slowed by the machine (another process on its core) gets less work instead of holding the
+/// other at the join, and each thread keeps nearly the same items from one call to the next
+/// (the front, the back), so their data stay in its cache. A grab is one compare-and-swap on a
+/// line both threads write: 60-80 ns between the two virtual CPUs here, or 230-280 ns when the
+/// host places them far apart.
 template <class Take>
 void two_ended(thread_pool& pool, std::size_t m, Take&& take) {
-  // front in the low 32 bits, back in the high 32 bits; m < 2^32 (at most n / 512 items).
+  // front in the low 32 bits, back in the high 32 bits; m < 2^32 (at most 256 chunks or 64
+  // blocks).
   std::atomic<std::uint64_t> ends{static_cast<std::uint64_t>(m) << 32};
   auto job = [&](unsigned t) {
     std::uint64_t e = ends.load(std::memory_order_relaxed);
     for (;;) {
       const std::uint64_t front = e & 0xffffffffu, back = e >> 32;
       if (front >= back) return;
-      const std::uint64_t next = t == 0 ? e + 1 : e - (std::uint64_t{1} << 32);
+      const std::uint64_t g = std::max<std::uint64_t>(1, (back - front) / 3);
+      const std::uint64_t next = t == 0 ? e + g : e - (g << 32);
       // The exchange only hands out indices (each exactly once): the items' data are ordered by
       // the pool's join, so relaxed order suffices.
       if (!ends.compare_exchange_weak(e, next, std::memory_order_relaxed)) continue;
-      take(static_cast<std::size_t>(t == 0 ? front : back - 1));
+      const std::uint64_t first = t == 0 ? front : back - g;
+      for (std::uint64_t k = first; k < first + g; ++k) take(static_cast<std::size_t>(k));
       e = ends.load(std::memory_order_relaxed);
     }
   };
