@@ -149,8 +149,10 @@ void PaperSpecimenThreadScaling(benchmark::State& state) {
   state.counters["us_per_step_1_thread"] = median(t1);
   state.counters["us_per_step_2_threads"] = median(t2);
   state.counters["speedup"] = median(ratio);
-  state.counters["speedup_min"] = ratio.empty() ? 0.0 : *std::min_element(ratio.begin(), ratio.end());
-  state.counters["speedup_max"] = ratio.empty() ? 0.0 : *std::max_element(ratio.begin(), ratio.end());
+  state.counters["speedup_min"] =
+      ratio.empty() ? 0.0 : *std::min_element(ratio.begin(), ratio.end());
+  state.counters["speedup_max"] =
+      ratio.empty() ? 0.0 : *std::max_element(ratio.begin(), ratio.end());
 }
 BENCHMARK(PaperSpecimenThreadScaling)->UseRealTime()->Unit(benchmark::kMillisecond);
 

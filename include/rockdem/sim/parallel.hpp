@@ -286,11 +286,13 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
   pool.run(job);
 }
 
+/// @brief The particles of a block of for_each_block with more than one thread.
+inline std::size_t block_size(std::size_t n) { return std::max<std::size_t>(512, (n + 63) / 64); }
+
 /// @brief The number of parts for_each_block makes of n items on T threads.
 inline std::size_t block_count(std::size_t n, unsigned T) {
   if (T <= 1 || n == 0) return 1;
-  const std::size_t size = std::max<std::size_t>(512, (n + 63) / 64);
-  return (n + size - 1) / size;
+  return (n + block_size(n) - 1) / block_size(n);
 }
 
 /// @brief Cut [0, n) into parts of consecutive indices, in ascending order, and call
@@ -305,7 +307,7 @@ std::size_t for_each_block(thread_pool& pool, std::size_t n, F&& f) {
     f(std::size_t{0}, std::size_t{0}, n);
     return 1;
   }
-  const std::size_t size = std::max<std::size_t>(512, (n + 63) / 64);
+  const std::size_t size = block_size(n);
   const std::size_t m = block_count(n, T);
   auto block = [&](std::size_t k) { f(k, k * size, std::min(n, (k + 1) * size)); };
   if (T == 2) {

@@ -634,8 +634,8 @@ void chunk_offsets(const List& list, const parallel::chunk_plan& plan,
     bool valid = true;
     for (std::size_t c = 0; c < plan.count && valid; ++c) {
       const std::size_t k = at[c], lo = plan.begin(c);
-      valid = k <= at[c + 1] && (k == list.size() || list[k].a >= lo) &&
-              (k == 0 || list[k - 1].a < lo);
+      valid =
+          k <= at[c + 1] && (k == list.size() || list[k].a >= lo) && (k == 0 || list[k - 1].a < lo);
     }
     if (valid) return;
   }
