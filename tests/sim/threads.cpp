@@ -167,11 +167,13 @@ TEST_CASE("the threads' shares cover every chunk and every particle exactly once
           REQUIRE(seen[c] == (c % par::chunk_plan::colors == color ? 1 : 0));
       }
     // Particle blocks: contiguous parts in ascending order, each index once.
-    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{511}, std::size_t{512},
-                          std::size_t{513}, std::size_t{9572}, std::size_t{100003}})
+    for (std::size_t n :
+         {std::size_t{0}, std::size_t{1}, std::size_t{511}, std::size_t{512}, std::size_t{513},
+          std::size_t{9572}, std::size_t{100003}, std::size_t{5000011}})
       for (int rep = 0; rep < 20; ++rep) {
         CAPTURE(n);
         const std::size_t m = par::block_count(n, T);
+        REQUIRE(m <= par::max_blocks);
         std::vector<std::pair<std::size_t, std::size_t>> part(m, {1, 0});
         std::vector<int> calls(m, 0);
         const std::size_t parts =

@@ -286,8 +286,13 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
   pool.run(job);
 }
 
+/// @brief At most this many blocks (for_each_block), so per-block results fit a fixed array.
+inline constexpr std::size_t max_blocks = 64;
+
 /// @brief The particles of a block of for_each_block with more than one thread.
-inline std::size_t block_size(std::size_t n) { return std::max<std::size_t>(512, (n + 63) / 64); }
+inline std::size_t block_size(std::size_t n) {
+  return std::max<std::size_t>(512, (n + max_blocks - 1) / max_blocks);
+}
 
 /// @brief The number of parts for_each_block makes of n items on T threads.
 inline std::size_t block_count(std::size_t n, unsigned T) {

@@ -113,7 +113,7 @@ bool needs_rebuild(simulation<M>& sim) {
     const vec2* x0 = st.x_at_rebuild.data();
     parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
     const std::size_t n = st.particles.size();
-    std::vector<double> part(parallel::block_count(n, pool.size()), 0.0);
+    std::array<double, parallel::max_blocks> part{};
     parallel::for_each_block(pool, n, [&](std::size_t k, std::size_t b, std::size_t e) {
       double d2 = 0;
       for (std::size_t i = b; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
@@ -815,7 +815,7 @@ integrate::update_report advance_all(simulation<M>& sim) {
   const double alpha = sim.law.damper.local_factor();
   if constexpr (range_integrator<I, decltype(p), decltype(l)>) {
     parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
-    std::vector<integrate::update_report> part(parallel::block_count(p.size(), pool.size()));
+    std::array<integrate::update_report, parallel::max_blocks> part{};
     const std::size_t parts =
         parallel::for_each_block(pool, p.size(), [&](std::size_t k, std::size_t b, std::size_t e) {
           part[k] = I::advance(p, l, sim.dt, alpha, b, e);
