@@ -115,7 +115,7 @@ BENCHMARK(PaperSpecimenBondStepSemiImplicit)
 // specimen stepped in alternating bursts of 50 steps, so that the machine's drift (up to 40%
 // between minutes on a shared VM) hits both alike; `speedup` is the median over the iterations
 // of the 1-thread burst's time over the 2-thread burst's. Separate runs of
-// PaperSpecimenFullStep/1 and /2 minutes apart give ratios from 1.5 to 2.2 on the same build.
+// PaperSpecimenFullStep/1 and /2 minutes apart give ratios from 1.3 to 2.3 on the same build.
 // The two copies must end bit-identical (else the benchmark fails).
 void PaperSpecimenThreadScaling(benchmark::State& state) {
   using clock = std::chrono::steady_clock;
