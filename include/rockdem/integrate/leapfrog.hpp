@@ -3,6 +3,7 @@
 /// @brief The explicit central-difference (leapfrog) scheme of DEM codes, in translation and
 /// rotation, with the dashpots of a viscous damper taken semi-implicitly.
 
+#include "rockdem/core/lanes.hpp"
 #include "rockdem/core/particles.hpp"
 #include "rockdem/integrate/concepts.hpp"
 
@@ -139,11 +140,30 @@ private:
     const vd ci = dt * im, cj = dt * ij;
     vd u0, u1, u2;
     implicit_increment<Rot>(ci, cj, fx, fy, tq, bxx, bxy, byy, bxw, byw, bww, u0, u1, u2);
+    // The new velocities and move(), lane by lane the same operations.
+    vd vx, vy, w{}, r;
     for (std::size_t k = 0; k < W; ++k) {
       const std::size_t j = i + k;
-      p.v[j] += vec2(u0[k], u1[k]);
-      if constexpr (Rot) p.rot.omega[j] += u2[k];
-      move(p, j, dt, rep);
+      vx[k] = p.v[j].x() + u0[k];
+      vy[k] = p.v[j].y() + u1[k];
+      if constexpr (Rot) w[k] = p.rot.omega[j] + u2[k];
+      r[k] = p.r[j];
+    }
+    vd move_r = dt * detail::lane_sqrt(vx * vx + vy * vy);
+    if constexpr (Rot) {
+      vd aw;
+      for (std::size_t k = 0; k < W; ++k) aw[k] = std::abs(w[k]);
+      move_r += dt * aw * r;
+    }
+    for (std::size_t k = 0; k < W; ++k) {
+      const std::size_t j = i + k;
+      p.v[j] = vec2(vx[k], vy[k]);
+      p.x[j] += dt * p.v[j];
+      if constexpr (Rot) {
+        p.rot.omega[j] = w[k];
+        p.rot.theta[j] += dt * w[k];
+      }
+      report_move(rep, j, move_r[k], r[k]);
     }
   }
 #endif

@@ -4,6 +4,7 @@
 /// the platens' motion. The order is fixed and every sum runs in index order, so a run is
 /// reproducible bit for bit.
 
+#include "rockdem/core/lanes.hpp"
 #include "rockdem/damping/critical_viscous.hpp"
 #include "rockdem/sim/simulation.hpp"
 
@@ -272,8 +273,7 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
   }
   const T dx = xbx - xax, dy = xby - xay;
   const T d2 = dx * dx + dy * dy;
-  T d;
-  for (std::size_t i = 0; i < W; ++i) d[i] = std::sqrt(d2[i]);
+  const T d = lane_sqrt(d2);
   const T inv_d = 1.0 / d;
   const T nx = dx * inv_d, ny = dy * inv_d;
   const T h = 0.5 * d;
