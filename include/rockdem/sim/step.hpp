@@ -117,7 +117,20 @@ bool needs_rebuild(simulation<M>& sim) {
     std::array<double, parallel::max_blocks> part{};
     parallel::for_each_block(pool, n, [&](std::size_t k, std::size_t b, std::size_t e) {
       double d2 = 0;
-      for (std::size_t i = b; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
+      std::size_t i = b;
+#if defined(__GNUC__)
+      // Two particles at a time: the same squared norms (dx^2 + dy^2), their maximum (exact).
+      using v2 = double __attribute__((vector_size(2 * sizeof(double))));
+      v2 m2{};
+      for (; i + 2 <= e; i += 2) {
+        const v2 dx = {x[i].x() - x0[i].x(), x[i + 1].x() - x0[i + 1].x()};
+        const v2 dy = {x[i].y() - x0[i].y(), x[i + 1].y() - x0[i + 1].y()};
+        const v2 q = dx * dx + dy * dy;
+        m2 = m2 < q ? q : m2;
+      }
+      d2 = std::max(m2[0], m2[1]);
+#endif
+      for (; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
       part[k] = d2;
     });
     const double dmax = std::sqrt(*std::max_element(part.begin(), part.end()));
