@@ -20,9 +20,9 @@
 // mean |dx|, NaN count). `--final FILE` writes the final `id x y r` table for the peers'
 // check_final.py and count_contacts.py; `contacts` is counted here with their definition
 // (pairs that overlap at the end and are not in the bond list). `--order rows` (the default)
-// renumbers the disks by rows before the run (`hilbert`: along a Hilbert curve), as LAMMPS
-// sorts its atoms; the files' random order (`--order file`) leaves bonded neighbours far apart
-// in the chunk plan. The final table keeps the files' ids either way.
+// renumbers the disks by rows before the run (specimen::row_order; `hilbert`: along a Hilbert
+// curve), as LAMMPS sorts its atoms; the files' random order (`--order file`) leaves bonded
+// neighbours far apart in the chunk plan. The final table keeps the files' ids either way.
 
 #include <rockdem/core/error.hpp>
 #include <rockdem/io/atomic_file.hpp>
@@ -78,8 +78,8 @@ io::options make_options(parameters& p) {
       .integer("steps", p.steps, 1, 1'000'000'000, "time steps to time")
       .text("final", p.final_file, "write the final 'id x y r' table to this file (optional)")
       .choice("order", p.order, {"rows", "hilbert", "file"},
-              "particle numbering for the run: 'rows' (rows two diameters high, each along x, "
-              "as the paper-size packings come), 'hilbert' (specimen::spatial_order) or 'file' "
+              "particle numbering for the run: 'rows' (rows two diameters high along the "
+              "shorter side, specimen::row_order), 'hilbert' (specimen::spatial_order) or 'file' "
               "(the ids of packing_2d.txt, in random order)");
   return o;
 }
@@ -197,16 +197,7 @@ int run(const parameters& p) {
     // index, as LAMMPS sorts its atoms spatially.
     specimen::packing pk;
     pk.x = in.x, pk.y = in.y, pk.r = in.r, pk.bonds = in.bonds;
-    if (p.order == "hilbert") {
-      id = specimen::spatial_order(pk);
-    } else {
-      double rsum = 0;
-      for (double r : in.r) rsum += r;
-      const double row = 4.0 * rsum / static_cast<double>(in.r.size());  // two mean diameters
-      const double y0 = *std::min_element(in.y.begin(), in.y.end());
-      auto key = [&](index_t i) { return std::pair{std::floor((in.y[i] - y0) / row), in.x[i]}; };
-      std::stable_sort(id.begin(), id.end(), [&](index_t a, index_t b) { return key(a) < key(b); });
-    }
+    id = p.order == "hilbert" ? specimen::spatial_order(pk) : specimen::row_order(pk);
     specimen::detail::permute(pk, id);
     in.x = pk.x, in.y = pk.y, in.r = pk.r, in.bonds = pk.bonds;
   }

@@ -1,8 +1,9 @@
 // Tests of the optional spatial ordering of a packing (specimen::sort_spatially, the size sweep's
 // remedy for cache misses, docs/performance.md): the Hilbert index on small grids (a bijection
 // whose consecutive cells are edge neighbours), renumbering keeps every disk and every bonded
-// pair (checked geometrically), bonds stay i < j and sorted, neighbours end up closer in memory,
-// and a non-permutation is refused.
+// pair (checked geometrically), bonds stay i < j and sorted, neighbours end up closer in memory;
+// the row order (specimen::sort_by_rows) puts a bond's disks at most two rows apart; a
+// non-permutation is refused.
 #include "rockdem/core/error.hpp"
 #include "rockdem/specimen/constructive_packing.hpp"
 
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -112,6 +114,49 @@ TEST_CASE("sort_spatially keeps the disks and the bonded pairs and brings neighb
   CHECK(twice.x == sorted.x);
   CHECK(twice.y == sorted.y);
   CHECK(twice.bonds == sorted.bonds);
+}
+
+TEST_CASE("sort_by_rows keeps the disks and bonds; a bond's disks are at most two rows apart") {
+  const packing_params p{0.3 * mm, 0.6 * mm, 4};
+  for (const auto& box : {rectangle{30 * mm, 40 * mm}, rectangle{40 * mm, 25 * mm}}) {
+    CAPTURE(box.width);
+    const packing original = rockdem::specimen::pack(box, p);
+    packing sorted = original;
+    rockdem::specimen::sort_by_rows(sorted);
+    REQUIRE(sorted.r.size() == original.r.size());
+    CHECK(disks(sorted) == disks(original));
+    CHECK(bonds(sorted) == bonds(original));
+    CHECK(std::is_sorted(sorted.bonds.begin(), sorted.bonds.end()));
+    for (const auto& [i, j] : sorted.bonds) CHECK(i < j);
+    // Rows two mean diameters high across the longer side, each along the shorter one: the row
+    // number never decreases along the new order, and within a row the coordinate along it
+    // never does either.
+    const bool along_x = box.width <= box.height;
+    const std::vector<double>& along = along_x ? sorted.x : sorted.y;
+    const std::vector<double>& across = along_x ? sorted.y : sorted.x;
+    double rsum = 0;
+    for (double r : sorted.r) rsum += r;
+    const double h = 4.0 * rsum / static_cast<double>(sorted.r.size());
+    const double c0 = *std::min_element(across.begin(), across.end());
+    std::vector<long> row(sorted.r.size());
+    std::vector<std::size_t> count;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      row[k] = static_cast<long>(std::floor((across[k] - c0) / h));
+      if (count.size() <= static_cast<std::size_t>(row[k])) count.resize(row[k] + 1, 0);
+      ++count[row[k]];
+      if (k > 0) {
+        CHECK(row[k] >= row[k - 1]);
+        if (row[k] == row[k - 1]) CHECK(along[k] >= along[k - 1]);
+      }
+    }
+    // A bond is shorter than a row is high, so its disks share a row or sit in adjacent ones:
+    // at most two rows' worth of places apart.
+    const std::size_t widest = *std::max_element(count.begin(), count.end());
+    for (const auto& [i, j] : sorted.bonds) {
+      CHECK(row[j] - row[i] <= 1);
+      CHECK(j - i < 2 * widest);
+    }
+  }
 }
 
 TEST_CASE("permute refuses an order that is not a permutation") {

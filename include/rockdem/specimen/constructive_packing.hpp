@@ -1092,6 +1092,40 @@ inline void sort_spatially(packing& pk) {
   detail::permute(pk, spatial_order(pk));
 }
 
+/// @brief The row order of sort_by_rows without applying it: entry k is the index of the
+/// particle that goes to position k. Rows are two mean diameters high and run along the shorter
+/// side of the packing's bounding box; particles are numbered row by row, each row along that
+/// side (ties keep the packing's order).
+inline std::vector<index_t> row_order(const packing& pk) {
+  const std::size_t n = pk.r.size();
+  std::vector<index_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<index_t>(k);
+  if (n < 2) return order;
+  double rsum = 0;
+  for (double r : pk.r) rsum += r;
+  const double row = 4.0 * rsum / static_cast<double>(n);  // two mean diameters
+  const auto [xlo, xhi] = std::minmax_element(pk.x.begin(), pk.x.end());
+  const auto [ylo, yhi] = std::minmax_element(pk.y.begin(), pk.y.end());
+  const bool along_x = *xhi - *xlo <= *yhi - *ylo;  // rows along the shorter side
+  const std::vector<double>& along = along_x ? pk.x : pk.y;
+  const std::vector<double>& across = along_x ? pk.y : pk.x;
+  const double c0 = along_x ? *ylo : *xlo;
+  auto key = [&](index_t i) { return std::pair{std::floor((across[i] - c0) / row), along[i]}; };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](index_t a, index_t b) { return key(a) < key(b); });
+  return order;
+}
+
+/// @brief Renumber the particles row by row (row_order): a bond then joins particles at most
+/// about two rows apart in memory, so the particles a step touches are the last few rows' (on
+/// the paper's 51 mm wide specimen about 120 disks a row), and the chunk plan of the threaded
+/// step defers no bond. The same disks and bonds, renumbered (bonds i < j, sorted); results
+/// differ from the packing's own order only by the summation order of the forces.
+inline void sort_by_rows(packing& pk) {
+  if (pk.r.size() < 2) return;
+  detail::permute(pk, row_order(pk));
+}
+
 /// @brief Porosity, coordination, fewest contacts and largest overlap of a packing.
 inline packing_stats stats(const packing& pk) {
   packing_stats s{};
