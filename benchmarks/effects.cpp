@@ -1,7 +1,7 @@
 // What an effect costs when a scene leaves it out: the same paper-size packing stepped with the
 // paper's full model and with models that drop bonds, friction (and with it rotation), damping
 // or the crack log. Counters: ns per particle-step and the bytes per particle of the state and
-// scratch the scene actually holds (particles, bonds, contacts, loads, damping blocks).
+// scratch the scene actually holds (memory_of, sim/memory.hpp).
 
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
@@ -17,26 +17,6 @@ const specimen::packing& paper_packing() {
   return pk;
 }
 
-template <class V>
-double bytes(const V& v) {
-  if constexpr (requires { v.capacity(); })
-    return static_cast<double>(v.capacity() * sizeof(typename V::value_type));
-  else
-    return 0.0;
-}
-
-template <class M>
-double bytes_per_particle(const simulation<M>& s) {
-  const auto& p = s.st.particles;
-  double b = bytes(p.x) + bytes(p.v) + bytes(p.r) + bytes(p.inv_mass);
-  if constexpr (M::rotational)
-    b += bytes(p.rot.theta) + bytes(p.rot.omega) + bytes(p.rot.inv_inertia);
-  b += bytes(s.st.bonds) + bytes(s.st.contacts) + bytes(s.st.wall_contacts);
-  b += bytes(s.st.x_at_rebuild);
-  b += bytes(s.work.load.f) + bytes(s.work.load.torque) + bytes(s.work.load.block);
-  return b / static_cast<double>(p.size());
-}
-
 template <class M>
 void scene(benchmark::State& state) {
   auto t =
@@ -49,7 +29,8 @@ void scene(benchmark::State& state) {
   state.counters["bonds"] = static_cast<double>(t.sim.st.bonds.size());
   state.counters["contacts"] = static_cast<double>(t.sim.st.contacts.size());
   state.counters["rotational"] = M::rotational;
-  state.counters["bytes_per_particle"] = bytes_per_particle(t.sim);
+  state.counters["bytes_per_particle"] = static_cast<double>(memory_of(t.sim).total()) /
+                                         static_cast<double>(t.sim.st.particles.size());
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(n * static_cast<double>(state.iterations()) * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

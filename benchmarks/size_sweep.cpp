@@ -7,16 +7,19 @@
 // Args: {particles, threads, order}. order 0: the packing's own order (the advancing front of
 // the constructive packing: boundary first, then inwards layer by layer); 1: particles sorted
 // along a Hilbert curve (specimen::sort_spatially); 2: a random permutation (the worst case for
-// the caches, to show what the ordering is worth).
+// the caches, to show what the ordering is worth); 3: row by row (specimen::sort_by_rows: rows
+// two mean diameters high along the shorter side, so a bond's particles are at most about two
+// rows apart in memory).
 //
 // items_per_second = particle-steps per second (real time). Counters: particles, bonds,
 // contacts (candidate pairs within the Verlet skin), wall_contacts, threads (settings::threads),
 // ns_per_particle_step (real time), cpu_ns_per_particle_step (CPU time of all the process's
 // threads: on a shared machine the cost without the time other processes held a core),
-// bytes_per_particle (capacities of the state and scratch containers:
-// particle arrays, its share of the bond, contact and platen-contact records, rebuild positions,
-// loads and damping blocks, the bond exclusion lists and the candidate pair list) and
-// bond_bytes_per_particle, contact_bytes_per_particle (the two shares alone). Each size is packed
+// bytes_per_particle (memory_of, sim/memory.hpp: the capacities of every state and scratch
+// container: particle arrays, its share of the bond, contact and platen-contact records, rebuild
+// positions, loads and damping blocks, the per-chunk lists; the neighbour grid, exclusion lists
+// and candidate pairs exist only during a rebuild) and bond_bytes_per_particle,
+// contact_bytes_per_particle, scratch_bytes_per_particle (those shares alone). Each size is packed
 // and built once (1e6 disks take tens of seconds) and copied for every benchmark run, which
 // first takes 3 untimed steps; the top platen moves at 0.01 m/s, so a run stays in the elastic
 // stage. docs/performance.md has the figures and why the cost grows beyond 1e4 disks.
@@ -80,6 +83,7 @@ const lab::compression_test<paper_model>& scene(std::int64_t n, std::int64_t ord
     specimen::packing pk = packing_of(n);
     if (order == 1) specimen::sort_spatially(pk);
     if (order == 2) shuffle(pk, 7);
+    if (order == 3) specimen::sort_by_rows(pk);
     const double s = std::sqrt(static_cast<double>(n) / paper_count);
     const lab::paper_parameters p;  // Table 2, Case 1
     t = std::make_unique<lab::compression_test<paper_model>>(
@@ -95,14 +99,6 @@ double process_cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-template <class V>
-double bytes(const V& v) {
-  if constexpr (requires { v.capacity(); })
-    return static_cast<double>(v.capacity() * sizeof(typename V::value_type));
-  else
-    return 0.0;
 }
 
 void SizeSweep(benchmark::State& state) {
@@ -130,25 +126,20 @@ void SizeSweep(benchmark::State& state) {
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(np * static_cast<double>(state.iterations()) * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  const double bond_b = bytes(st.bonds), contact_b = bytes(st.contacts) + bytes(st.wall_contacts);
-  double b = bytes(p.x) + bytes(p.v) + bytes(p.r) + bytes(p.inv_mass) + bytes(p.rot.theta) +
-             bytes(p.rot.omega) + bytes(p.rot.inv_inertia) + bond_b + contact_b +
-             bytes(st.x_at_rebuild);
-  const auto& w = sim.work;
-  b += bytes(w.load.f) + bytes(w.load.torque) + bytes(w.load.block);
-  b += bytes(w.excluded.offset) + bytes(w.excluded.partner) + bytes(w.pairs);
+  const memory_report mem = memory_of(sim);
   // CPU time of the whole process (all worker threads) per particle-step: on a shared machine
   // the one-thread cost without the time other processes held the core.
   state.counters["cpu_ns_per_particle_step"] =
       cpu * 1e9 / (np * static_cast<double>(state.iterations()));
-  state.counters["bytes_per_particle"] = b / np;
-  state.counters["bond_bytes_per_particle"] = bond_b / np;
-  state.counters["contact_bytes_per_particle"] = contact_b / np;
+  state.counters["bytes_per_particle"] = static_cast<double>(mem.total()) / np;
+  state.counters["bond_bytes_per_particle"] = static_cast<double>(mem.bonds) / np;
+  state.counters["contact_bytes_per_particle"] = static_cast<double>(mem.contacts) / np;
+  state.counters["scratch_bytes_per_particle"] = static_cast<double>(mem.scratch) / np;
   state.counters["order"] = static_cast<double>(order);
 }
 
 void sizes(benchmark::internal::Benchmark* b) {
-  for (std::int64_t order : {0, 1, 2})
+  for (std::int64_t order : {0, 1, 2, 3})
     for (std::int64_t n : {1'000, 10'000, 100'000, 1'000'000})
       for (std::int64_t threads : {1, 2}) b->Args({n, threads, order});
 }

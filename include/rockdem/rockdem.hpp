@@ -37,6 +37,7 @@
 #include "rockdem/shape/disk.hpp"
 #include "rockdem/sim/build.hpp"
 #include "rockdem/sim/energy.hpp"
+#include "rockdem/sim/memory.hpp"
 #include "rockdem/sim/model.hpp"
 #include "rockdem/sim/simulation.hpp"
 #include "rockdem/sim/step.hpp"

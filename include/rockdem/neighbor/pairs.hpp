@@ -47,6 +47,13 @@ struct exclusion {
     if (offset.empty()) return false;
     return std::binary_search(partner.begin() + offset[i], partner.begin() + offset[i + 1], j);
   }
+  /// @brief Free the lists (excluding nothing until built again).
+  void release() {
+    std::vector<index_t>().swap(offset);  // (`offset = {}` would keep the capacity)
+    std::vector<index_t>().swap(partner);
+  }
+  /// @brief Memory held, bytes.
+  std::size_t bytes() const { return (offset.capacity() + partner.capacity()) * sizeof(index_t); }
 };
 
 inline std::uint64_t pair_key(index_t a, index_t b) {
@@ -136,6 +143,15 @@ public:
   }
 
   std::size_t cells() const { return nx_ * ny_; }
+  /// @brief Free the grid's arrays (find_pairs builds them again).
+  void release() {
+    for (auto* v : {&start_, &cell_of_, &members_, &fill_}) std::vector<index_t>().swap(*v);
+  }
+  /// @brief Memory held by the grid, bytes.
+  std::size_t bytes() const {
+    return (start_.capacity() + cell_of_.capacity() + members_.capacity() + fill_.capacity()) *
+           sizeof(index_t);
+  }
 
 private:
   std::size_t nx_ = 0, ny_ = 0;

@@ -98,6 +98,12 @@ void rebuild_neighbors(simulation<M>& sim) {
           wnext.push_back({wi, i, sim.law.contact.make_wall_state(p.r[i], st.walls[wi])});
       }
     st.wall_contacts = std::move(wnext);
+    // The grid, the exclusion lists and the candidate pairs serve this rebuild only: freed, so
+    // that between rebuilds the simulation holds its state and the step's scratch alone
+    // (memory_report; about 45 bytes per particle on the paper's specimen).
+    w.cells.release();
+    w.excluded.release();
+    neighbor::pair_list().swap(w.pairs);
   }
 }
 
