@@ -1,30 +1,44 @@
 #!/usr/bin/env bash
-# Runs rockdem's paper-size step benchmarks and the shared lean bond loop
+# Runs rockdem's paper-size step benchmarks (one thread) and the shared lean bond loop
 # (../shared/tools/lean-bond-loop.cpp, compiled here with the same -O3 and no -march) in one
-# session, alternating them `rounds` times so that both see the same machine load, and prints the
-# ratios. Usage: scripts/bench_vs_lean.sh [rounds=3] [min_time=1]. Needs build/ (scripts/build.sh).
+# session: every round runs the lean loop, then the benchmarks, then the lean loop again, and
+# each benchmark's time is divided by the mean of the two lean runs around it. The ratios'
+# median over the rounds (with their range) is printed, so a change of the machine's speed
+# between rounds (these VMs' vCPUs switch between a fast and a ~1.5x slower mode for minutes)
+# does not mix into the ratio. Pin it for a stable figure: taskset -c 0 bash scripts/bench_vs_lean.sh
+# Usage: scripts/bench_vs_lean.sh [rounds=5] [min_time=0.3]. Needs build/ (scripts/build.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-rounds=${1:-3}
-min_time=${2:-1}
+rounds=${1:-5}
+min_time=${2:-0.3}
 lean_src=../shared/tools/lean-bond-loop.cpp
 [ -f "$lean_src" ] || { echo "error: $lean_src not found" >&2; exit 1; }
 [ -x build/benchmarks/core_step ] || { echo "error: build/benchmarks/core_step not built" >&2; exit 1; }
 lean=$(mktemp -t lean.XXXXXX)
 trap 'rm -f "$lean"' EXIT
 g++ -O3 -o "$lean" "$lean_src"
+lean_ns() { "$lean" 98 1500 | sed -E 's/.*ns_per_particle_step=([0-9.]+).*/\1/'; }
 
-filter='PaperSpecimen(FullStep|BondStep|BondStepSemiImplicit)/[12]/'
+filter='PaperSpecimen(FullStep|BondStep|BondStepSemiImplicit)/1/'
 for ((k = 1; k <= rounds; ++k)); do
-  "$lean" 98 2000 | sed -E 's/.*ns_per_particle_step=([0-9.]+).*/lean_loop \1/'
-  build/benchmarks/core_step --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
+  before=$(lean_ns)
+  rows=$(build/benchmarks/core_step --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
     --benchmark_format=csv 2>/dev/null |
-    awk -F, 'NR > 1 && $1 ~ /Paper/ {
-      gsub(/"/, "", $1); n = split($0, f, ","); print $1, $3 * 1e3 / 9572 }'
+    awk -F, 'NR > 1 && $1 ~ /Paper/ { gsub(/"/, "", $1); sub("/real_time", "", $1); print $1, $3 }')
+  after=$(lean_ns)
+  echo "lean_loop $before 1"
+  echo "lean_loop $after 1"
+  # core_step reports us per step on the 9,572-disk specimen.
+  echo "$rows" | awk -v l="$before" -v m="$after" '{ ns = $2 * 1e3 / 9572; print $1, ns, ns / ((l + m) / 2) }'
 done | awk '
-  { sum[$1] += $2; cnt[$1]++ }
+  { ns[$1] += $2; c[$1]++; r[$1, c[$1]] = $3 }
   END {
-    lean = sum["lean_loop"] / cnt["lean_loop"]
-    printf "%-48s %10s %10s\n", "benchmark", "ns/p-step", "vs lean"
-    for (k in sum) printf "%-48s %10.1f %10.2f\n", k, sum[k] / cnt[k], sum[k] / cnt[k] / lean
+    printf "%-40s %10s %14s %16s\n", "benchmark", "ns/p-step", "median vs lean", "range vs lean"
+    for (k in c) {
+      m = c[k]
+      for (i = 1; i <= m; ++i) s[i] = r[k, i]
+      for (i = 2; i <= m; ++i) { x = s[i]; j = i - 1; while (j > 0 && s[j] > x) { s[j + 1] = s[j]; --j } s[j + 1] = x }
+      med = (m % 2) ? s[(m + 1) / 2] : (s[m / 2] + s[m / 2 + 1]) / 2
+      printf "%-40s %10.1f %14.3f %8.3f-%.3f\n", k, ns[k] / m, med, s[1], s[m]
+    }
   }' | sort
