@@ -20,6 +20,7 @@ g++ -O3 -o "$lean" "$lean_src"
 lean_ns() { "$lean" 98 1500 | sed -E 's/.*ns_per_particle_step=([0-9.]+).*/\1/'; }
 
 filter='PaperSpecimen(FullStep|BondStep|BondStepSemiImplicit)/1/'
+printf "%-40s %10s %14s %16s\n" benchmark ns/p-step "median vs lean" "range vs lean"
 for ((k = 1; k <= rounds; ++k)); do
   before=$(lean_ns)
   rows=$(build/benchmarks/core_step --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
@@ -33,7 +34,6 @@ for ((k = 1; k <= rounds; ++k)); do
 done | awk '
   { ns[$1] += $2; c[$1]++; r[$1, c[$1]] = $3 }
   END {
-    printf "%-40s %10s %14s %16s\n", "benchmark", "ns/p-step", "median vs lean", "range vs lean"
     for (k in c) {
       m = c[k]
       for (i = 1; i <= m; ++i) s[i] = r[k, i]
