@@ -115,6 +115,7 @@ int run(parameters& p) {
   so.diameter = p.diameter_mm * 1e-3;
   so.particles = static_cast<std::size_t>(p.model.particles);
   so.seed = static_cast<std::uint64_t>(p.model.seed);
+  so.order = p.model.particle_order;
   const double D = so.diameter;
   const lab::packed_specimen pk = lab::pack_disk(so);
   std::fprintf(stderr,

@@ -130,11 +130,7 @@ int run(parameters& p) {
                           "): the grips must leave a free length");
   const fs::path out = io::make_output_directory(p.out);
 
-  lab::specimen_options so;
-  so.width = p.model.width_mm * 1e-3;
-  so.height = p.model.height_mm * 1e-3;
-  so.particles = static_cast<std::size_t>(p.model.particles);
-  so.seed = static_cast<std::uint64_t>(p.model.seed);
+  const lab::specimen_options so = p.model.make_specimen();
   const lab::packed_specimen pk = lab::pack_rectangle(so);
   std::fprintf(stderr,
                "packed %zu particles, %zu bonds in %.2f s (r %.3f-%.3f mm, porosity %.3f, "

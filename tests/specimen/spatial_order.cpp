@@ -5,6 +5,8 @@
 // the row order (specimen::sort_by_rows) puts a bond's disks at most two rows apart; a
 // non-permutation is refused.
 #include "rockdem/core/error.hpp"
+#include "rockdem/lab/brazilian.hpp"
+#include "rockdem/lab/ucs.hpp"
 #include "rockdem/specimen/constructive_packing.hpp"
 
 #include <doctest/doctest.h>
@@ -16,6 +18,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <set>
+#include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -157,6 +160,45 @@ TEST_CASE("sort_by_rows keeps the disks and bonds; a bond's disks are at most tw
       CHECK(j - i < 2 * widest);
     }
   }
+}
+
+TEST_CASE("pack_rectangle and pack_disk renumber as particle_order says; other names refused") {
+  rockdem::lab::specimen_options so;
+  so.width = 12 * mm;
+  so.height = 20 * mm;
+  so.seed = 2;
+  rockdem::lab::disk_options d;
+  d.diameter = 15 * mm;
+  d.seed = 3;
+  const packing plain = rockdem::lab::pack_rectangle(so).packing;
+  const packing plain_disk = rockdem::lab::pack_disk(d).packing;
+  for (const char* order : {"rows", "hilbert"}) {
+    CAPTURE(order);
+    packing expected = plain, expected_disk = plain_disk;
+    if (std::string(order) == "rows") {
+      rockdem::specimen::sort_by_rows(expected);
+      rockdem::specimen::sort_by_rows(expected_disk);
+    } else {
+      rockdem::specimen::sort_spatially(expected);
+      rockdem::specimen::sort_spatially(expected_disk);
+    }
+    so.order = order;
+    d.order = order;
+    const packing got = rockdem::lab::pack_rectangle(so).packing;
+    const packing got_disk = rockdem::lab::pack_disk(d).packing;
+    CHECK(got.x == expected.x);
+    CHECK(got.bonds == expected.bonds);
+    CHECK(got.x != plain.x);
+    CHECK(got_disk.x == expected_disk.x);
+    CHECK(got_disk.bonds == expected_disk.bonds);
+  }
+  so.order = "zigzag";
+  d.order = "";
+  CHECK_THROWS_WITH_AS(rockdem::lab::pack_rectangle(so),
+                       doctest::Contains("particle_order = 'zigzag' is not one of"),
+                       rockdem::parameter_error);
+  CHECK_THROWS_WITH_AS(rockdem::lab::pack_disk(d), doctest::Contains("particle_order"),
+                       rockdem::parameter_error);
 }
 
 TEST_CASE("permute refuses an order that is not a permutation") {

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
 #include <utility>
 
 namespace rockdem::lab {
@@ -45,11 +46,13 @@ struct disk_options {
   double r_min = 0.3e-3;      ///< m (used when particles = 0)
   double r_max = 0.6e-3;      ///< m (used when particles = 0; the ratio is kept when scaling)
   std::uint64_t seed = 1;
+  std::string order = "packing";  ///< particle numbering (validate_particle_order)
 
   void validate() const {
     require_positive("diameter", diameter);
     require_positive("r_min", r_min);
     if (!(r_max >= r_min)) detail::throw_range("r_max", r_max, "[r_min, inf)");
+    validate_particle_order(order);
   }
   /// @brief The radii actually used: for a particle count, radii_for_count on the disk's area
   /// pi D^2 / 4 with r_max / r_min kept (2 by default, as the UCS model).
@@ -68,6 +71,7 @@ inline packed_specimen pack_disk(const disk_options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   p.packing = specimen::pack(specimen::circle{o.diameter},
                              specimen::packing_params{p.r_min, p.r_max, o.seed});
+  apply_particle_order(p.packing, o.order);
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   p.stats = specimen::stats(p.packing);
   return p;

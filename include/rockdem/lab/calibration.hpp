@@ -775,6 +775,7 @@ inline macro_properties run_macro_tests(const macro_test_settings& s, const micr
     d.diameter = s.diameter;
     d.particles = static_cast<std::size_t>(p.particles);
     d.seed = static_cast<std::uint64_t>(p.seed);
+    d.order = p.particle_order;
     const packed_specimen pk = pack_disk(d);
     auto test = make_brazilian_test<paper_model>(
         pk.packing, s.diameter, p.make_laws(), p.make_settings(), p.make_platen(),

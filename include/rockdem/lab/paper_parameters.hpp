@@ -27,6 +27,7 @@ struct paper_parameters {
   double damping_ratio = 1.0;
   double time_step_fraction = 0.8;
   std::int64_t threads = 1;  ///< worker threads; results are bit-identical for any count
+  std::string particle_order = "packing";  ///< specimen_options::order
 
   /// @brief Register the parameters under their flag / config-key names; `rectangle` adds the
   /// specimen's width and height, `platens` the platen material (a test without platens or of
@@ -34,7 +35,10 @@ struct paper_parameters {
   void add_to(io::options& o, bool rectangle = true, bool platens = true) {
     o.integer("particles", particles, 50, 5'000'000,
               "particle count (radii scaled, r_max/r_min = 2 kept; 9457 = the paper's UCS size)")
-        .integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed");
+        .integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed")
+        .choice("particle_order", particle_order, {"packing", "rows", "hilbert"},
+                "particle numbering: 'packing' (placement order, the default), 'rows' (faster: "
+                "a bond's disks at most two rows apart in memory) or 'hilbert'");
     if (rectangle)
       o.real("width_mm", width_mm, 0, 1e4, "specimen width, mm", true)
           .real("height_mm", height_mm, 0, 1e4, "specimen height, mm", true);
@@ -86,6 +90,7 @@ struct paper_parameters {
     so.height = height_mm * 1e-3;
     so.particles = static_cast<std::size_t>(particles);
     so.seed = static_cast<std::uint64_t>(seed);
+    so.order = particle_order;
     return so;
   }
 };

@@ -87,7 +87,7 @@ template <class Ar, class P>
 void describe(Ar& ar, P& p) {
   auto& [particles, seed, width_mm, height_mm, youngs_GPa, poisson, tensile_MPa, shear_MPa, density,
          friction, wall_youngs_GPa, wall_poisson, wall_friction, damping_ratio, time_step_fraction,
-         threads] = p;
+         threads, particle_order] = p;
   ar(particles, "particles");
   ar(seed, "seed");
   ar(width_mm, "width_mm");
@@ -104,6 +104,7 @@ void describe(Ar& ar, P& p) {
   ar(damping_ratio, "damping_ratio");
   ar(time_step_fraction, "time_step_fraction");
   ar(threads, "threads");
+  ar(particle_order, "particle_order");
 }
 
 /// @brief Field list of loading_options, for checkpoints, as for paper_parameters.

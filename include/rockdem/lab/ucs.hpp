@@ -20,6 +20,24 @@
 namespace rockdem::lab {
 
 /// @brief The specimen of a compression test (Table 2 defaults).
+/// @brief Check a particle-numbering name: "packing" (pack()'s placement order, the default:
+/// every published result of this repository used it), "rows" (specimen::sort_by_rows: a bond's
+/// disks at most two rows apart in memory, faster on one and two threads) or "hilbert"
+/// (specimen::sort_spatially). The same disks and bonds either way; results differ from the
+/// packing's order only by the summation order of the forces (chaotically after the peak).
+inline void validate_particle_order(const std::string& order) {
+  if (order != "packing" && order != "rows" && order != "hilbert")
+    throw parameter_error("particle_order = '" + order +
+                          "' is not one of 'packing', 'rows', 'hilbert'");
+}
+
+/// @brief Renumber a packing as validate_particle_order names it.
+inline void apply_particle_order(specimen::packing& pk, const std::string& order) {
+  validate_particle_order(order);
+  if (order == "rows") specimen::sort_by_rows(pk);
+  if (order == "hilbert") specimen::sort_spatially(pk);
+}
+
 struct specimen_options {
   double width = 0.051;       ///< m
   double height = 0.143;      ///< m
@@ -27,12 +45,14 @@ struct specimen_options {
   double r_min = 0.3e-3;      ///< m (used when particles = 0)
   double r_max = 0.6e-3;      ///< m (used when particles = 0; the ratio is kept when scaling)
   std::uint64_t seed = 1;
+  std::string order = "packing";  ///< particle numbering (validate_particle_order)
 
   void validate() const {
     require_positive("width", width);
     require_positive("height", height);
     require_positive("r_min", r_min);
     if (!(r_max >= r_min)) detail::throw_range("r_max", r_max, "[r_min, inf)");
+    validate_particle_order(order);
   }
   /// @brief The radii actually used.
   std::pair<double, double> radii() const {
@@ -56,6 +76,7 @@ inline packed_specimen pack_rectangle(const specimen_options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   p.packing = specimen::pack(specimen::rectangle{o.width, o.height},
                              specimen::packing_params{p.r_min, p.r_max, o.seed});
+  apply_particle_order(p.packing, o.order);
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   p.stats = specimen::stats(p.packing);
   return p;
