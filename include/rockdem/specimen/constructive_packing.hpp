@@ -1033,6 +1033,20 @@ inline void permute(packing& pk, const std::vector<index_t>& order) {
   std::sort(pk.bonds.begin(), pk.bonds.end());
 }
 
+/// @brief 0, 1, ..., n - 1: the packing's own order.
+inline std::vector<index_t> identity_order(std::size_t n) {
+  std::vector<index_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<index_t>(k);
+  return order;
+}
+
+/// @brief The mean radius of a packing of at least one disk, m.
+inline double mean_radius(const packing& pk) {
+  double rsum = 0;
+  for (double r : pk.r) rsum += r;
+  return rsum / static_cast<double>(pk.r.size());
+}
+
 /// @brief Position of cell (x, y) along the Hilbert curve filling a side x side grid (side a
 /// power of two).
 inline std::uint64_t hilbert_index(std::uint64_t side, std::uint64_t x, std::uint64_t y) {
@@ -1057,12 +1071,9 @@ inline std::uint64_t hilbert_index(std::uint64_t side, std::uint64_t x, std::uin
 /// of the particle that goes to position k (cells of two mean radii).
 inline std::vector<index_t> spatial_order(const packing& pk) {
   const std::size_t n = pk.r.size();
-  std::vector<index_t> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<index_t>(k);
+  std::vector<index_t> order = detail::identity_order(n);
   if (n < 2) return order;
-  double rsum = 0;
-  for (double r : pk.r) rsum += r;
-  const double h = 2.0 * rsum / static_cast<double>(n);
+  const double h = 2.0 * detail::mean_radius(pk);
   const double x0 = *std::min_element(pk.x.begin(), pk.x.end());
   const double y0 = *std::min_element(pk.y.begin(), pk.y.end());
   const double x1 = *std::max_element(pk.x.begin(), pk.x.end());
@@ -1097,13 +1108,9 @@ inline void sort_spatially(packing& pk) {
 /// side of the packing's bounding box; particles are numbered row by row, each row along that
 /// side (ties keep the packing's order).
 inline std::vector<index_t> row_order(const packing& pk) {
-  const std::size_t n = pk.r.size();
-  std::vector<index_t> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<index_t>(k);
-  if (n < 2) return order;
-  double rsum = 0;
-  for (double r : pk.r) rsum += r;
-  const double row = 4.0 * rsum / static_cast<double>(n);  // two mean diameters
+  std::vector<index_t> order = detail::identity_order(pk.r.size());
+  if (order.size() < 2) return order;
+  const double row = 4.0 * detail::mean_radius(pk);  // two mean diameters
   const auto [xlo, xhi] = std::minmax_element(pk.x.begin(), pk.x.end());
   const auto [ylo, yhi] = std::minmax_element(pk.y.begin(), pk.y.end());
   const bool along_x = *xhi - *xlo <= *yhi - *ylo;  // rows along the shorter side
