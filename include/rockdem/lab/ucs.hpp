@@ -19,7 +19,6 @@
 
 namespace rockdem::lab {
 
-/// @brief The specimen of a compression test (Table 2 defaults).
 /// @brief Check a particle-numbering name: "packing" (pack()'s placement order, the default:
 /// every published result of this repository used it), "rows" (specimen::sort_by_rows: a bond's
 /// disks at most two rows apart in memory, faster on one and two threads) or "hilbert"
@@ -38,6 +37,7 @@ inline void apply_particle_order(specimen::packing& pk, const std::string& order
   if (order == "hilbert") specimen::sort_spatially(pk);
 }
 
+/// @brief The specimen of a compression test (Table 2 defaults).
 struct specimen_options {
   double width = 0.051;       ///< m
   double height = 0.143;      ///< m
