@@ -23,7 +23,8 @@ namespace rockdem::lab {
 /// every published result of this repository used it), "rows" (specimen::sort_by_rows: a bond's
 /// disks at most two rows apart in memory, faster on one and two threads) or "hilbert"
 /// (specimen::sort_spatially). The same disks and bonds either way; results differ from the
-/// packing's order only by the summation order of the forces (chaotically after the peak).
+/// packing's order by the order of the sums only (of the forces, and of the stable time step's
+/// power iteration), in the last bits before the peak and chaotically after it.
 inline void validate_particle_order(const std::string& order) {
   if (order != "packing" && order != "rows" && order != "hilbert")
     throw parameter_error("particle_order = '" + order +

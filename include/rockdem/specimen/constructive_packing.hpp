@@ -1126,8 +1126,9 @@ inline std::vector<index_t> row_order(const packing& pk) {
 /// @brief Renumber the particles row by row (row_order): a bond then joins particles at most
 /// about two rows apart in memory, so the particles a step touches are the last few rows' (on
 /// the paper's 51 mm wide specimen about 120 disks a row), and the chunk plan of the threaded
-/// step defers no bond. The same disks and bonds, renumbered (bonds i < j, sorted); results
-/// differ from the packing's own order only by the summation order of the forces.
+/// step defers almost no bond. The same disks and bonds, renumbered (bonds i < j, sorted);
+/// results differ from the packing's own order by the order of the sums only (the forces', and
+/// the power iteration's of the stable time step, which moved by 0.06% on the paper's specimen).
 inline void sort_by_rows(packing& pk) {
   if (pk.r.size() < 2) return;
   detail::permute(pk, row_order(pk));
