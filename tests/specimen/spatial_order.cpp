@@ -162,7 +162,7 @@ TEST_CASE("sort_by_rows keeps the disks and bonds; a bond's disks are at most tw
   }
 }
 
-TEST_CASE("pack_rectangle and pack_disk renumber as particle_order says; other names refused") {
+TEST_CASE("pack_rectangle and pack_disk renumber as particle_order says (rows by default); other names refused") {
   rockdem::lab::specimen_options so;
   so.width = 12 * mm;
   so.height = 20 * mm;
@@ -170,6 +170,10 @@ TEST_CASE("pack_rectangle and pack_disk renumber as particle_order says; other n
   rockdem::lab::disk_options d;
   d.diameter = 15 * mm;
   d.seed = 3;
+  const packing by_default = rockdem::lab::pack_rectangle(so).packing;
+  const packing by_default_disk = rockdem::lab::pack_disk(d).packing;
+  so.order = "packing";
+  d.order = "packing";
   const packing plain = rockdem::lab::pack_rectangle(so).packing;
   const packing plain_disk = rockdem::lab::pack_disk(d).packing;
   for (const char* order : {"rows", "hilbert"}) {
@@ -191,6 +195,10 @@ TEST_CASE("pack_rectangle and pack_disk renumber as particle_order says; other n
     CHECK(got.x != plain.x);
     CHECK(got_disk.x == expected_disk.x);
     CHECK(got_disk.bonds == expected_disk.bonds);
+    if (std::string(order) == "rows") {  // the default
+      CHECK(by_default.x == got.x);
+      CHECK(by_default_disk.x == got_disk.x);
+    }
   }
   so.order = "zigzag";
   d.order = "";

@@ -46,7 +46,7 @@ struct disk_options {
   double r_min = 0.3e-3;      ///< m (used when particles = 0)
   double r_max = 0.6e-3;      ///< m (used when particles = 0; the ratio is kept when scaling)
   std::uint64_t seed = 1;
-  std::string order = "packing";  ///< particle numbering (validate_particle_order)
+  std::string order = "rows";  ///< particle numbering (validate_particle_order)
 
   void validate() const {
     require_positive("diameter", diameter);

@@ -27,7 +27,7 @@ struct paper_parameters {
   double damping_ratio = 1.0;
   double time_step_fraction = 0.8;
   std::int64_t threads = 1;  ///< worker threads; results are bit-identical for any count
-  std::string particle_order = "packing";  ///< specimen_options::order
+  std::string particle_order = "rows";  ///< specimen_options::order
 
   /// @brief Register the parameters under their flag / config-key names; `rectangle` adds the
   /// specimen's width and height, `platens` the platen material (a test without platens or of
@@ -37,8 +37,9 @@ struct paper_parameters {
               "particle count (radii scaled, r_max/r_min = 2 kept; 9457 = the paper's UCS size)")
         .integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed")
         .choice("particle_order", particle_order, {"packing", "rows", "hilbert"},
-                "particle numbering: 'packing' (placement order, the default), 'rows' (faster: "
-                "a bond's disks at most two rows apart in memory) or 'hilbert'");
+                "particle numbering: 'rows' (the default: a bond's disks at most two rows apart in "
+                "memory), 'packing' (placement order; the default before 2026-12-20) or "
+                "'hilbert'");
     if (rectangle)
       o.real("width_mm", width_mm, 0, 1e4, "specimen width, mm", true)
           .real("height_mm", height_mm, 0, 1e4, "specimen height, mm", true);

@@ -19,12 +19,13 @@
 
 namespace rockdem::lab {
 
-/// @brief Check a particle-numbering name: "packing" (pack()'s placement order, the default:
-/// every published result of this repository used it), "rows" (specimen::sort_by_rows: a bond's
-/// disks at most two rows apart in memory, faster on one and two threads) or "hilbert"
-/// (specimen::sort_spatially). The same disks and bonds either way; results differ from the
-/// packing's order by the order of the sums only (of the forces, and of the stable time step's
-/// power iteration), in the last bits before the peak and chaotically after it.
+/// @brief Check a particle-numbering name: "rows" (specimen::sort_by_rows, the default since
+/// 2026-12-20: a bond's disks at most two rows apart in memory, which keeps the cost per
+/// particle-step flat with the specimen's size and lets two threads share less), "packing"
+/// (pack()'s placement order, the default before: the results published before that date used
+/// it) or "hilbert" (specimen::sort_spatially). The same disks and bonds either way; results
+/// differ between orders by the order of the sums only (of the forces, and of the stable time
+/// step's power iteration), in the last bits before the peak and chaotically after it.
 inline void validate_particle_order(const std::string& order) {
   if (order != "packing" && order != "rows" && order != "hilbert")
     throw parameter_error("particle_order = '" + order +
@@ -46,7 +47,7 @@ struct specimen_options {
   double r_min = 0.3e-3;      ///< m (used when particles = 0)
   double r_max = 0.6e-3;      ///< m (used when particles = 0; the ratio is kept when scaling)
   std::uint64_t seed = 1;
-  std::string order = "packing";  ///< particle numbering (validate_particle_order)
+  std::string order = "rows";  ///< particle numbering (validate_particle_order)
 
   void validate() const {
     require_positive("width", width);
