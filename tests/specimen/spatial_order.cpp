@@ -162,7 +162,9 @@ TEST_CASE("sort_by_rows keeps the disks and bonds; a bond's disks are at most tw
   }
 }
 
-TEST_CASE("pack_rectangle and pack_disk renumber as particle_order says (rows by default); other names refused") {
+TEST_CASE(
+    "pack_rectangle and pack_disk renumber as particle_order says (rows by default); other names "
+    "refused") {
   rockdem::lab::specimen_options so;
   so.width = 12 * mm;
   so.height = 20 * mm;

@@ -26,7 +26,7 @@ struct paper_parameters {
   double wall_youngs_GPa = 200, wall_poisson = 0.3, wall_friction = 0.3;
   double damping_ratio = 1.0;
   double time_step_fraction = 0.8;
-  std::int64_t threads = 1;  ///< worker threads; results are bit-identical for any count
+  std::int64_t threads = 1;             ///< worker threads; results are bit-identical for any count
   std::string particle_order = "rows";  ///< specimen_options::order
 
   /// @brief Register the parameters under their flag / config-key names; `rectangle` adds the
