@@ -156,6 +156,54 @@ void PaperSpecimenThreadScaling(benchmark::State& state) {
 }
 BENCHMARK(PaperSpecimenThreadScaling)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The two schedules of two threads in one process, as above: a 1-thread copy, a 2-thread copy
+// with the phased schedule (a join after each colour and after the integrator) and one with the
+// one-pass schedule (settings::one_pass, the default), stepped in turn in bursts of 50 steps.
+// Counters: each copy's median time per step and the medians of 1 thread over each schedule.
+// The three must end bit-identical.
+void PaperSpecimenSchedules(benchmark::State& state) {
+  using clock = std::chrono::steady_clock;
+  constexpr int burst = 50;
+  auto one = paper_test<paper_model>(1);
+  auto phased = one, pass = one;
+  phased.sim.config.threads = pass.sim.config.threads = 2;
+  phased.sim.config.one_pass = false;
+  for (int k = 0; k < burst; ++k) step(one.sim), step(phased.sim), step(pass.sim);
+  std::vector<double> t1, tp, to, rp, ro;
+  auto burst_of = [&](auto& t) {
+    const auto a = clock::now();
+    for (int k = 0; k < burst; ++k) step(t.sim);
+    return std::chrono::duration<double, std::micro>(clock::now() - a).count() / burst;
+  };
+  for (auto _ : state) {
+    t1.push_back(burst_of(one));
+    tp.push_back(burst_of(phased));
+    to.push_back(burst_of(pass));
+    rp.push_back(t1.back() / tp.back());
+    ro.push_back(t1.back() / to.back());
+  }
+  if (one.sim.st.particles.x != phased.sim.st.particles.x ||
+      one.sim.st.particles.x != pass.sim.st.particles.x ||
+      pass.sim.work.one_pass_steps != pass.sim.st.step) {
+    state.SkipWithError(
+        "the runs differ, or the one-pass copy did not take every step in one pass");
+    return;
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  const double n = static_cast<double>(one.sim.st.particles.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 3 * burst * n));
+  state.counters["particles"] = n;
+  state.counters["us_per_step_1_thread"] = median(t1);
+  state.counters["us_per_step_2_phased"] = median(tp);
+  state.counters["us_per_step_2_one_pass"] = median(to);
+  state.counters["speedup_phased"] = median(rp);
+  state.counters["speedup_one_pass"] = median(ro);
+}
+BENCHMARK(PaperSpecimenSchedules)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // The bond kernel alone (forces and dashpots, no integration).
 void BondKernel(benchmark::State& state) {
   auto t = paper_test<paper_model>(threads_of(state));

@@ -30,10 +30,11 @@ static_assert(rockdem::detail::lane_law<M::bond_law>);
 static_assert(!rockdem::detail::lane_law<Scalar::bond_law>);
 
 template <class Model = M>
-rockdem::simulation<Model> compressed_specimen(unsigned threads) {
+rockdem::simulation<Model> compressed_specimen(unsigned threads, bool rows = false) {
   const double w = 0.025, h = 0.05;
-  const auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
-                                          rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
+  auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
+                                    rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
+  if (rows) rockdem::specimen::sort_by_rows(pk);
   rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
   double lo = INFINITY, hi = -INFINITY;
   for (std::size_t i = 0; i < pk.r.size(); ++i) {
@@ -93,6 +94,41 @@ TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
   MESSAGE("after 900 steps: " << one.st.broken << " bonds broken, " << one.st.contacts.size()
                               << " contact candidates");
   CHECK(one.st.broken > 50);  // the run did exercise breakage
+}
+
+TEST_CASE("the one-pass schedule of several threads gives the one-thread run") {
+  // Numbered by rows, no pair reaches past its chunk's colour, so 2 and 3 threads take every
+  // step in one pass (no join between the colours and the integrator, sim/step.hpp,
+  // detail::one_pass_step) until a rebuild brings a pair that does; 1 thread never does.
+  auto one = compressed_specimen(1, true);
+  auto two = compressed_specimen(2, true);
+  auto three = compressed_specimen(3, true);
+  const auto plan = rockdem::parallel::plan_chunks(one.st.particles.size(), one.chunk);
+  MESSAGE("chunks " << plan.count << " of " << plan.size);
+  REQUIRE(plan.count >= 4 * 3);
+  for (int block = 0; block < 6; ++block) {
+    rockdem::run(one, 150);
+    rockdem::run(two, 150);
+    rockdem::run(three, 150);
+    REQUIRE(state_is_finite(one));
+    CHECK(one.st.particles == two.st.particles);
+    CHECK(one.st.particles == three.st.particles);
+    CHECK(one.st.log.cracks == two.st.log.cracks);
+    CHECK(one.st.log.cracks == three.st.log.cracks);
+    CHECK(same_bond_history(one, two));
+    CHECK(same_bond_history(one, three));
+    for (std::size_t k = 0; k < one.st.walls.size(); ++k) {
+      CHECK(one.st.walls[k].force == two.st.walls[k].force);
+      CHECK(one.st.walls[k].force == three.st.walls[k].force);
+    }
+  }
+  MESSAGE("one-pass steps of 900: 2 threads " << two.work.one_pass_steps << ", 3 threads "
+                                              << three.work.one_pass_steps << "; " << one.st.broken
+                                              << " bonds broken");
+  CHECK(one.work.one_pass_steps == 0);
+  CHECK(two.work.one_pass_steps > 450);
+  CHECK(three.work.one_pass_steps > 450);
+  CHECK(one.st.broken > 50);
 }
 
 TEST_CASE("the SIMD bond groups give the same run as one bond at a time") {

@@ -286,6 +286,95 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
   pool.run(job);
 }
 
+/// @brief When each chunk was last finished, one cache line per chunk, for a schedule in which
+/// threads wait on single chunks of each other instead of meeting at a join (the step's one-pass
+/// schedule, sim/step.hpp). A chunk is done in run g when its stamp equals g (release on the
+/// writer, acquire on the reader), so the stamps never need clearing. Copying gives empty stamps
+/// (like pool_handle): a copy of a simulation shares nothing with the original.
+class chunk_stamps {
+public:
+  chunk_stamps() = default;
+  chunk_stamps(const chunk_stamps&) {}
+  chunk_stamps& operator=(const chunk_stamps&) { return *this; }
+  chunk_stamps(chunk_stamps&&) noexcept = default;
+  chunk_stamps& operator=(chunk_stamps&&) noexcept = default;
+
+  /// @brief Room for `count` chunks; returns the stamp of a new run (never seen before).
+  std::uint64_t start(std::size_t count) {
+    if (count > count_) {
+      slots_ = std::make_unique<slot[]>(count);
+      count_ = count;
+    }
+    return ++run_;
+  }
+  void publish(std::size_t c, std::uint64_t run) {
+    slots_[c].v.store(run, std::memory_order_release);
+  }
+  bool done(std::size_t c, std::uint64_t run) const {
+    return slots_[c].v.load(std::memory_order_acquire) == run;
+  }
+  std::size_t bytes() const { return count_ * sizeof(slot); }
+
+private:
+  struct alignas(64) slot {
+    std::atomic<std::uint64_t> v{0};
+  };
+  std::unique_ptr<slot[]> slots_;
+  std::size_t count_ = 0;
+  std::uint64_t run_ = 0;
+};
+
+/// @brief Spin until ready() (true) or stop() (false): pause instructions, and after 200 us a
+/// yield each round, so a waiter whose partner lost its core does not hold the other one.
+template <class Ready, class Stop>
+bool spin_until(Ready&& ready, Stop&& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    for (int k = 0; k < 64; ++k) {
+      if (ready()) return true;
+      if (stop()) return false;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::microseconds(200))
+      std::this_thread::yield();
+  }
+}
+
+/// @brief Cut chunks [0, count) into T contiguous regions [first[t], first[t + 1]) of at least
+/// `least` chunks each, region t's share of the total weight proportional to rate[t] (the work
+/// per second its thread did last time), each boundary at the chunk edge nearer its target.
+/// Needs count >= T * least.
+template <class Weight>
+void split_regions(std::size_t count, unsigned T, std::size_t least, const double* rate,
+                   Weight&& weight, std::size_t* first) {
+  double total = 0, rate_sum = 0;
+  for (std::size_t c = 0; c < count; ++c) total += weight(c);
+  for (unsigned t = 0; t < T; ++t) rate_sum += rate[t];
+  first[0] = 0;
+  double acc = 0, share = 0;
+  std::size_t c = 0;
+  for (unsigned t = 1; t < T; ++t) {
+    share += rate[t - 1];
+    const double target = total * share / rate_sum;
+    while (c < count && acc + weight(c) < target) acc += weight(c++);
+    // c is the chunk that crosses the target: cut before or after it, whichever is nearer.
+    std::size_t cut = c;
+    if (c < count && acc + weight(c) - target < target - acc) {
+      acc += weight(c++);
+      cut = c;
+    }
+    first[t] = cut;
+  }
+  first[T] = count;
+  for (unsigned t = 1; t < T; ++t) first[t] = std::max(first[t], first[t - 1] + least);
+  for (unsigned t = T - 1; t >= 1; --t) first[t] = std::min(first[t], first[t + 1] - least);
+}
+
+/// @brief The step's one-pass schedule runs with at most this many threads (more: the phased one).
+inline constexpr unsigned max_pass_threads = 64;
+
 /// @brief At most this many blocks (for_each_block), so per-block results fit a fixed array.
 inline constexpr std::size_t max_blocks = 64;
 

@@ -12,6 +12,7 @@
 #include "rockdem/sim/model.hpp"
 #include "rockdem/sim/parallel.hpp"
 
+#include <array>
 #include <cstdint>
 #include <type_traits>
 #include <utility>
@@ -108,6 +109,20 @@ struct scratch {
   /// chunk never changes the result, so timing it cannot either.
   std::vector<double> chunk_ns;
   std::uint64_t checked_step = ~std::uint64_t{0};  ///< step whose list order was last verified
+  // The one-pass schedule of several threads (step.hpp, detail::one_pass_step).
+  parallel::chunk_stamps stamps;  ///< when each chunk was last done
+  /// Work per second of each thread in its region at the last steps (chunk weights per ns,
+  /// smoothed): the next step's split. Timing cannot change a result.
+  std::array<double, parallel::max_pass_threads> thread_rate{};
+  unsigned rate_threads = 0;         ///< the thread count thread_rate was measured with
+  std::uint64_t one_pass_steps = 0;  ///< steps taken in one pass so far (a diagnostic)
+  /// Whether every pair lies within its chunk's colour (none would be deferred), and the plan,
+  /// list sizes, rebuild and step it was found for.
+  struct reach_check {
+    bool ok = false;
+    std::size_t size = 0, n = 0, bonds = ~std::size_t{0}, contacts = ~std::size_t{0};
+    std::uint64_t rebuilds = ~std::uint64_t{0}, step = ~std::uint64_t{0};
+  } reach;
 };
 
 /// @brief The laws of a scene, as values.
@@ -129,6 +144,10 @@ struct settings {
   /// Worker threads of the step (1 = the calling thread only). Results do not depend on it: the
   /// same run with any thread count is bit-identical.
   unsigned threads = 1;
+  /// With several threads, take each step in one pass of the threads where that applies (no join
+  /// between the colours and the integrator: sim/step.hpp, detail::one_pass_step); false: always
+  /// the phased schedule. The same results either way; a switch for comparing the two.
+  bool one_pass = true;
 
   void validate() const {
     require_positive("density", density);
