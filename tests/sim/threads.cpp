@@ -125,6 +125,10 @@ TEST_CASE("the one-pass schedule of several threads gives the one-thread run") {
   MESSAGE("one-pass steps of 900: 2 threads " << two.work.one_pass_steps << ", 3 threads "
                                               << three.work.one_pass_steps << "; " << one.st.broken
                                               << " bonds broken");
+  MESSAGE("neighbour rebuilds: " << one.st.rebuilds << " (1 thread), " << two.st.rebuilds
+                                 << " (2 threads)");
+  CHECK(two.st.rebuilds == one.st.rebuilds);
+  CHECK(one.st.rebuilds > 2);  // the one-pass steps went through neighbour rebuilds
   CHECK(one.work.one_pass_steps == 0);
   CHECK(two.work.one_pass_steps > 450);
   CHECK(three.work.one_pass_steps > 450);
@@ -228,4 +232,62 @@ TEST_CASE("the threads' shares cover every chunk and every particle exactly once
         REQUIRE(next == n);
       }
   }
+}
+
+TEST_CASE("the one-pass runs are contiguous, follow the threads' rates and keep four chunks") {
+  namespace par = rockdem::parallel;
+  auto uniform = [](std::size_t) { return 1.0; };
+  std::array<std::size_t, 5> first{};
+  // Equal rates, equal weights: 150 chunks in halves of 75.
+  const std::array<double, 4> equal{1.0, 1.0, 1.0, 1.0};
+  par::split_regions(150, 2, 4, equal.data(), uniform, first.data());
+  CHECK(first[0] == 0);
+  CHECK(first[1] == 75);
+  CHECK(first[2] == 150);
+  // A thread three times as fast gets three quarters of the weight (the cut nearer 37.5: 37 or
+  // 38 chunks for the slow thread).
+  const std::array<double, 2> skewed{1.0, 3.0};
+  par::split_regions(150, 2, 4, skewed.data(), uniform, first.data());
+  CHECK(first[1] >= 37);
+  CHECK(first[1] <= 38);
+  // Weights, not chunk counts: the first 10 chunks weigh 10 each, the other 90 two each
+  // (280 in all), so half the weight (140) ends after 10 + 20 chunks.
+  auto heavy_front = [](std::size_t c) { return c < 10 ? 10.0 : 2.0; };
+  par::split_regions(100, 2, 4, equal.data(), heavy_front, first.data());
+  CHECK(first[1] == 30);
+  // A thread that has all but stopped still keeps the least run of 4 chunks, from either end.
+  const std::array<double, 3> stalled{1e-9, 1.0, 1e-9};
+  par::split_regions(40, 3, 4, stalled.data(), uniform, first.data());
+  CHECK(first[0] == 0);
+  CHECK(first[1] == 4);
+  CHECK(first[2] == 36);
+  CHECK(first[3] == 40);
+  // Any rates: contiguous, ascending runs of at least 4 that cover every chunk.
+  for (unsigned T : {2u, 3u, 4u})
+    for (int rep = 0; rep < 200; ++rep) {
+      std::array<double, 4> rate{};
+      for (unsigned t = 0; t < T; ++t)
+        rate[t] = 1e-6 + static_cast<double>((rep * 7 + t * 13) % 17);
+      const std::size_t count = 4 * T + static_cast<std::size_t>(rep % 50);
+      par::split_regions(count, T, 4, rate.data(), heavy_front, first.data());
+      CAPTURE(T);
+      CAPTURE(rep);
+      REQUIRE(first[0] == 0);
+      REQUIRE(first[T] == count);
+      for (unsigned t = 0; t < T; ++t) REQUIRE(first[t + 1] >= first[t] + 4);
+    }
+}
+
+TEST_CASE("chunk stamps mark a chunk done for one run only; a copy shares none") {
+  rockdem::parallel::chunk_stamps s;
+  const auto r1 = s.start(8);
+  CHECK_FALSE(s.done(3, r1));
+  s.publish(3, r1);
+  CHECK(s.done(3, r1));
+  const auto r2 = s.start(8);
+  CHECK(r2 != r1);
+  CHECK_FALSE(s.done(3, r2));  // no clearing needed between runs
+  const rockdem::parallel::chunk_stamps copy = s;
+  CHECK(copy.bytes() == 0);
+  CHECK(s.bytes() == 8 * 64);
 }
