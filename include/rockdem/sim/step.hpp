@@ -953,7 +953,9 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
   } else {
     const unsigned T = sim.config.threads;
     if (T < 2 || T > parallel::max_pass_threads || !sim.config.one_pass) return false;
-    constexpr std::size_t colors = parallel::chunk_plan::colors, least = colors;
+    // A chunk writes `reach` chunks ahead; a run of at least `least` chunks keeps every wait on
+    // the adjacent runs.
+    constexpr std::size_t colors = parallel::chunk_plan::colors, reach = colors - 1, least = colors;
     const std::size_t n = p.size();
     ensure_pair_order(sim);
     {
@@ -998,17 +1000,17 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
           for (std::size_t c = c0 + (color + colors - c0 % colors) % colors; c < c1; c += colors) {
             if (color > 0) {
               if (c == c0 && c > 0 && !wait(c - 1)) return;
-              if (c + 3 >= c1 && c + 3 < plan.count && !wait(c + 3)) return;
+              if (c + reach >= c1 && c + reach < plan.count && !wait(c + reach)) return;
             }
             chunk_loads<true, true, true, true>(sim, plan, c, color == 0);
             w.stamps.publish(c, run);
           }
         }
         const std::size_t lo = plan.begin(c0), hi = plan.end(c1 - 1);
-        const std::size_t seam = t == 0 ? lo : plan.begin(c0 + 3);
+        const std::size_t seam = t == 0 ? lo : plan.begin(c0 + reach);
         part[2 * t + 1] = I::advance(p, w.load, sim.dt, alpha, seam, hi);
         if (t > 0) {
-          for (std::size_t c = c0 - 3; c < c0; ++c)
+          for (std::size_t c = c0 - reach; c < c0; ++c)
             if (!wait(c)) return;
           part[2 * t] = I::advance(p, w.load, sim.dt, alpha, lo, seam);
         }
