@@ -62,6 +62,12 @@ void counters(benchmark::State& state, const simulation<M>& s) {
   state.counters["dt_s"] = s.dt;
 }
 
+// The median of a burst series (0 when empty).
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
 unsigned threads_of(const benchmark::State& state) { return static_cast<unsigned>(state.range(0)); }
 
 // The paper's model, intact specimen, platen moving at 0.1 m/s.
@@ -139,10 +145,6 @@ void PaperSpecimenThreadScaling(benchmark::State& state) {
     state.SkipWithError("the 1- and 2-thread runs differ");
     return;
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
   const double n = static_cast<double>(one.sim.st.particles.size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * burst * n));
   state.counters["particles"] = n;
@@ -189,10 +191,6 @@ void PaperSpecimenSchedules(benchmark::State& state) {
         "the runs differ, or the one-pass copy did not take every step in one pass");
     return;
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
   const double n = static_cast<double>(one.sim.st.particles.size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 3 * burst * n));
   state.counters["particles"] = n;

@@ -68,6 +68,31 @@ bool same_bond_history(const A& x, const B& y) {
 
 }  // namespace
 
+namespace {
+
+// Steps the three runs side by side, 900 steps in blocks of 150, and checks after each block that
+// the second and third equal the first: states, contact counts, crack logs, bond histories and
+// platen forces.
+template <class Sim>
+void run_alike(Sim& one, Sim& two, Sim& three) {
+  for (int block = 0; block < 6; ++block) {
+    rockdem::run(one, 150);
+    rockdem::run(two, 150);
+    rockdem::run(three, 150);
+    REQUIRE(state_is_finite(one));
+    for (const Sim* other : {&two, &three}) {
+      CHECK(one.st.particles == other->st.particles);
+      CHECK(one.st.contacts.size() == other->st.contacts.size());
+      CHECK(one.st.log.cracks == other->st.log.cracks);
+      CHECK(same_bond_history(one, *other));
+      for (std::size_t k = 0; k < one.st.walls.size(); ++k)
+        CHECK(one.st.walls[k].force == other->st.walls[k].force);
+    }
+  }
+}
+
+}  // namespace
+
 TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
   auto one = compressed_specimen(1);
   auto two = compressed_specimen(2);
@@ -76,21 +101,7 @@ TEST_CASE("a run is bit-identical with 1, 2 and 3 threads") {
   MESSAGE("particles " << one.st.particles.size() << ", bonds " << one.st.bonds.size()
                        << ", chunks " << plan.count << " of " << plan.size);
   REQUIRE(plan.count >= 2 * plan.colors);
-  for (int block = 0; block < 6; ++block) {
-    rockdem::run(one, 150);
-    rockdem::run(two, 150);
-    rockdem::run(three, 150);
-    REQUIRE(state_is_finite(one));
-    CHECK(one.st.particles == two.st.particles);
-    CHECK(one.st.particles == three.st.particles);
-    CHECK(one.st.bonds.size() == two.st.bonds.size());
-    CHECK(one.st.contacts.size() == three.st.contacts.size());
-    CHECK(one.st.log.cracks == two.st.log.cracks);
-    CHECK(one.st.log.cracks == three.st.log.cracks);
-    CHECK(same_bond_history(one, three));
-    for (std::size_t k = 0; k < one.st.walls.size(); ++k)
-      CHECK(one.st.walls[k].force == two.st.walls[k].force);
-  }
+  run_alike(one, two, three);
   MESSAGE("after 900 steps: " << one.st.broken << " bonds broken, " << one.st.contacts.size()
                               << " contact candidates");
   CHECK(one.st.broken > 50);  // the run did exercise breakage
@@ -106,22 +117,7 @@ TEST_CASE("the one-pass schedule of several threads gives the one-thread run") {
   const auto plan = rockdem::parallel::plan_chunks(one.st.particles.size(), one.chunk);
   MESSAGE("chunks " << plan.count << " of " << plan.size);
   REQUIRE(plan.count >= 4 * 3);
-  for (int block = 0; block < 6; ++block) {
-    rockdem::run(one, 150);
-    rockdem::run(two, 150);
-    rockdem::run(three, 150);
-    REQUIRE(state_is_finite(one));
-    CHECK(one.st.particles == two.st.particles);
-    CHECK(one.st.particles == three.st.particles);
-    CHECK(one.st.log.cracks == two.st.log.cracks);
-    CHECK(one.st.log.cracks == three.st.log.cracks);
-    CHECK(same_bond_history(one, two));
-    CHECK(same_bond_history(one, three));
-    for (std::size_t k = 0; k < one.st.walls.size(); ++k) {
-      CHECK(one.st.walls[k].force == two.st.walls[k].force);
-      CHECK(one.st.walls[k].force == three.st.walls[k].force);
-    }
-  }
+  run_alike(one, two, three);
   MESSAGE("one-pass steps of 900: 2 threads " << two.work.one_pass_steps << ", 3 threads "
                                               << three.work.one_pass_steps << "; " << one.st.broken
                                               << " bonds broken");

@@ -83,6 +83,17 @@ std::size_t choose_chunk_size(std::size_t n, const Pairs& pairs, Ends&& ends) {
   return fallback;
 }
 
+namespace detail {
+
+/// @brief A spin-wait hint to the processor (x86 pause; nothing elsewhere).
+inline void cpu_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+}  // namespace detail
+
 /// @brief A fixed team of threads: `run(job)` calls job(t) for t in [0, size()), t = 0 on the
 /// calling thread, and returns when all have finished. An exception thrown by a job is rethrown
 /// by `run` (the one of the lowest t). Idle threads spin for spin_time, then sleep on a futex.
@@ -134,12 +145,6 @@ private:
   // processor (24.5 ns on the Zen 5 here), so a count of them is no measure of time.
   static constexpr std::chrono::microseconds spin_time{200};
 
-  static void pause() {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-  }
-
   /// @brief Spin until ready() or spin_time has passed; returns ready().
   template <class Ready>
   static bool spin(Ready&& ready) {
@@ -147,7 +152,7 @@ private:
     for (;;) {
       for (int k = 0; k < 64; ++k) {
         if (ready()) return true;
-        pause();
+        detail::cpu_pause();
       }
       if (std::chrono::steady_clock::now() - t0 > spin_time) return ready();
     }
@@ -333,9 +338,7 @@ bool spin_until(Ready&& ready, Stop&& stop) {
     for (int k = 0; k < 64; ++k) {
       if (ready()) return true;
       if (stop()) return false;
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
+      detail::cpu_pause();
     }
     if (std::chrono::steady_clock::now() - t0 > std::chrono::microseconds(200))
       std::this_thread::yield();
