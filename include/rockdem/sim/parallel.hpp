@@ -300,7 +300,14 @@ class chunk_stamps {
 public:
   chunk_stamps() = default;
   chunk_stamps(const chunk_stamps&) {}
-  chunk_stamps& operator=(const chunk_stamps&) { return *this; }
+  chunk_stamps& operator=(const chunk_stamps& other) {
+    if (this != &other) {  // as a copy: empty
+      slots_.reset();
+      count_ = 0;
+      run_ = 0;
+    }
+    return *this;
+  }
   chunk_stamps(chunk_stamps&&) noexcept = default;
   chunk_stamps& operator=(chunk_stamps&&) noexcept = default;
 

@@ -978,7 +978,8 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
     parallel::split_regions(plan.count, T, least, w.thread_rate.data(), weight, first.data());
     const std::uint64_t run = w.stamps.start(plan.count);
     const double alpha = sim.law.damper.local_factor();
-    std::array<integrate::update_report, 2 * parallel::max_pass_threads> part{};
+    // Thread t's reports: its first three chunks' particles (t > 0) and the rest of its run.
+    std::array<integrate::update_report, parallel::max_pass_threads> seam_part{}, rest_part{};
     std::array<double, parallel::max_pass_threads> busy{};
     std::atomic<bool> failed{false};
     using clock = std::chrono::steady_clock;
@@ -1008,11 +1009,11 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
         }
         const std::size_t lo = plan.begin(c0), hi = plan.end(c1 - 1);
         const std::size_t seam = t == 0 ? lo : plan.begin(c0 + reach);
-        part[2 * t + 1] = I::advance(p, w.load, sim.dt, alpha, seam, hi);
+        rest_part[t] = I::advance(p, w.load, sim.dt, alpha, seam, hi);
         if (t > 0) {
           for (std::size_t c = c0 - reach; c < c0; ++c)
             if (!wait(c)) return;
-          part[2 * t] = I::advance(p, w.load, sim.dt, alpha, lo, seam);
+          seam_part[t] = I::advance(p, w.load, sim.dt, alpha, lo, seam);
         }
         busy[t] = std::chrono::duration<double, std::nano>(clock::now() - t0 - waited).count();
       } catch (...) {
@@ -1033,11 +1034,14 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
       if (busy[t] > 0) w.thread_rate[t] = 0.5 * (w.thread_rate[t] + wt / busy[t]);
     }
     // In index order, as the phased schedule merges its blocks (advance_all).
-    report = part[1];
-    for (std::size_t k = 2; k < 2 * T; ++k) {
-      const auto& q = part[k];
-      if (!report.finite) break;
+    auto merge = [&report](const integrate::update_report& q) {
+      if (!report.finite) return;
       if (!q.finite || q.max_relative_move > report.max_relative_move) report = q;
+    };
+    report = rest_part[0];
+    for (unsigned t = 1; t < T; ++t) {
+      merge(seam_part[t]);
+      merge(rest_part[t]);
     }
     finish_chunks<true, true>(sim, plan);
     ++w.one_pass_steps;
