@@ -16,7 +16,8 @@
 //                elastic stage (the adapter has no friction and no breakage): (a) damped loading,
 //                leapfrog / velocity_verlet / runge_kutta4; (b) an undamped free vibration,
 //                leapfrog / velocity_verlet / symplectic_rkn_sb3a_mclachlan (4th order)
-//   radial       radial control: rollback interval length and tolerance against the PI servo;
+//   radial       radial control: rollback interval length, tolerance and first-trial rule (the
+//                response's memory and the share of the error corrected) against the PI servo;
 //                UCS, E, nu against an axial-control run at the converged rate (the pre-peak
 //                branch does not depend on the control), the post-peak curve against the servo
 //                with the slowest response (2 ms)
@@ -163,7 +164,11 @@ struct setting {
   std::string control = "axial";  ///< axial | rollback | servo
   std::int64_t interval = 1000;   ///< rollback interval, steps
   double tolerance = 0.05;        ///< rollback tolerance
-  double servo_time = 5e-4;       ///< s
+  /// Rollback first trial (control::rollback): the response's memory and the share of the
+  /// error corrected; the library's defaults but in the 'radial' knob's first_trial ladder.
+  double response_memory = control::rollback<>{}.response_memory;
+  double correction = control::rollback<>{}.correction;
+  double servo_time = 5e-4;  ///< s
   /// Steps between curve points: 200 for axial control; radial controls record every 20 steps,
   /// so that the post-peak branch (at 1,000 disks often only a few thousand steps) is resolved.
   std::uint64_t record_every = 200;
@@ -264,6 +269,8 @@ outcome run_ucs(const setting& s) {
       c.rate = s.radial_rate;
       c.interval = static_cast<std::uint64_t>(s.interval);
       c.tolerance = s.tolerance;
+      c.response_memory = s.response_memory;
+      c.correction = s.correction;
       c.max_velocity = 10.0;
       c.initial_velocity = s.radial_rate * H / nu_guess;
       c.max_advance_velocity = lab::advance_limit(lab::loading_options{}, c.initial_velocity);
@@ -427,7 +434,8 @@ std::string now_text() {
 
 const char* ucs_csv_header =
     "knob,label,value,particles,seed,bonds,control,time_step_fraction,dt_s,density_factor,"
-    "platen_velocity_m_s,radial_rate_1_s,interval,tolerance,servo_time_s,steps,rerun_steps,"
+    "platen_velocity_m_s,radial_rate_1_s,interval,tolerance,response_memory,correction,"
+    "servo_time_s,steps,rerun_steps,"
     "reruns,build_s,wall_s,cpu_s,ucs_MPa,E_GPa,nu,peak_axial_strain,max_platen_speed_m_s,class,"
     "stop,unbalanced_ratio_peak,"
     "platen_imbalance_peak,platen_imbalance_max,err_ucs_pct,err_E_pct,err_nu_pct,"
@@ -441,14 +449,15 @@ std::string ucs_csv_row(const outcome& o, bool is_ref) {
       std::to_string(s.seed) + "," + std::to_string(o.bonds) + "," + s.control + "," +
       fmt(s.fraction) + "," + fmt(o.dt) + "," + fmt(s.density_factor) + "," +
       fmt(s.platen_velocity) + "," + fmt(s.radial_rate) + "," + std::to_string(s.interval) + "," +
-      fmt(s.tolerance) + "," + fmt(s.servo_time) + "," + std::to_string(o.steps) + "," +
-      std::to_string(o.rerun_steps) + "," + std::to_string(o.reruns) + "," +
-      fmt(o.build_s, "%.3f") + "," + fmt(o.wall_s, "%.3f") + "," + fmt(o.cpu_s, "%.3f") + "," +
-      fmt(o.ucs / 1e6) + "," + fmt(o.E / 1e9) + "," + fmt(o.nu) + "," + fmt(o.peak_strain) + "," +
-      fmt(o.max_speed) + "," + o.behaviour + "," + o.stop + "," + fmt(o.unbalanced_peak) + "," +
-      fmt(o.imbalance_peak) + "," + fmt(o.imbalance_max) + "," + fmt(o.e_ucs) + "," + fmt(o.e_E) +
-      "," + fmt(o.e_nu) + "," + fmt(o.e_peak_strain) + "," + fmt(o.e_post_stress) + "," +
-      fmt(o.e_post_strain) + "," + fmt(o.worst_error) + "," + (is_ref ? "1" : "0") + "\n";
+      fmt(s.tolerance) + "," + fmt(s.response_memory) + "," + fmt(s.correction) + "," +
+      fmt(s.servo_time) + "," + std::to_string(o.steps) + "," + std::to_string(o.rerun_steps) +
+      "," + std::to_string(o.reruns) + "," + fmt(o.build_s, "%.3f") + "," + fmt(o.wall_s, "%.3f") +
+      "," + fmt(o.cpu_s, "%.3f") + "," + fmt(o.ucs / 1e6) + "," + fmt(o.E / 1e9) + "," + fmt(o.nu) +
+      "," + fmt(o.peak_strain) + "," + fmt(o.max_speed) + "," + o.behaviour + "," + o.stop + "," +
+      fmt(o.unbalanced_peak) + "," + fmt(o.imbalance_peak) + "," + fmt(o.imbalance_max) + "," +
+      fmt(o.e_ucs) + "," + fmt(o.e_E) + "," + fmt(o.e_nu) + "," + fmt(o.e_peak_strain) + "," +
+      fmt(o.e_post_stress) + "," + fmt(o.e_post_strain) + "," + fmt(o.worst_error) + "," +
+      (is_ref ? "1" : "0") + "\n";
   return r;
 }
 
@@ -825,6 +834,15 @@ void knob_radial(const context& c) {
   rollback(1000, 0.01, "tolerance");
   for (std::int64_t n : {250, 500, 1000, 2000, 4000}) rollback(n, 0.05, "interval");
   for (double tol : {0.02, 0.1}) rollback(1000, tol, "tolerance");
+  // The first trial's rule (1000 steps, 5%): memory 0 with correction 1 is the dead-beat rule of
+  // the runs before 2026-12-21; the library's default (0.75, 0.3) is the interval:n=1000 run.
+  for (const auto& [m, k] : {std::pair{0.0, 1.0}, {0.5, 0.5}, {0.9, 0.15}}) {
+    rollback(1000, 0.05, "first_trial");
+    auto& s = ladder.back();
+    s.response_memory = m;
+    s.correction = s.value = k;
+    s.label = "first_trial:rollback_memory=" + fmt(m) + "_correction=" + fmt(k);
+  }
   for (double tau : {2e-4, 5e-4, 1e-3, 2e-3}) {
     setting s = base(c, "radial");
     s.control = "servo";
@@ -850,19 +868,23 @@ void knob_radial(const context& c) {
   write_ucs_knob(c, "radial", runs, runs.size() - 1, seconds_since(t0));
 
   // Error against wall time, one series per ladder.
-  std::vector<io::xy_series> s(3);
+  std::vector<io::xy_series> s(4);
   s[0].name = "rollback, interval 250..4000 steps (5%)";
   s[1].name = "rollback, tolerance 1..10% (1000 steps)";
   s[2].name = "PI servo, tau 0.2..2 ms";
+  s[3].name = "rollback, first trial's memory and correction (1000 steps, 5%)";
   for (auto& q : s) q.markers = true;
   for (const auto& o : runs) {
     const std::string g = o.s.label.substr(0, o.s.label.find(':'));
-    if (g != "interval" && g != "tolerance" && g != "servo") continue;
-    const int k = g == "interval" ? 0 : g == "tolerance" ? 1 : 2;
+    if (g != "interval" && g != "tolerance" && g != "servo" && g != "first_trial") continue;
+    const int k = g == "interval" ? 0 : g == "tolerance" ? 1 : g == "servo" ? 2 : 3;
     const double y = std::isfinite(o.worst_error) ? std::max(o.worst_error, 1e-3) : NAN;
     s[k].x.push_back(o.cpu_s);
     s[k].y.push_back(y);
-    if (k == 0 && o.s.interval == 1000) s[1].x.push_back(o.cpu_s), s[1].y.push_back(y);
+    if (k == 0 && o.s.interval == 1000) {
+      s[1].x.push_back(o.cpu_s), s[1].y.push_back(y);
+      s[3].x.push_back(o.cpu_s), s[3].y.push_back(y);
+    }
   }
   for (auto& q : s) {  // in order of cost
     std::vector<std::pair<double, double>> v;

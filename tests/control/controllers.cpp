@@ -401,6 +401,75 @@ TEST_CASE("rollback: the platen never advances faster than max_advance_velocity"
   CHECK(names(message, "[-10, 0.2] m/s"));
 }
 
+namespace {
+/// The platen rate of each accepted interval of a rollback run up to `stress` (Pa), and the
+/// largest radial-strain error at an interval's end relative to the target's rise.
+struct rate_record {
+  std::vector<double> v;
+  double worst = 0;
+};
+rate_record rollback_rates(double memory, double correction, double stress) {
+  test_type t = make_test();
+  control::rollback<> c;
+  c.rate = 0.1;
+  c.interval = 1000;
+  c.tolerance = 0.05;
+  c.initial_velocity = 0.1 * H / 0.3;
+  c.max_advance_velocity = 5 * c.initial_velocity;
+  c.response_memory = memory;
+  c.correction = correction;
+  c.start(t.sim, t.rig);
+  rate_record out;
+  while (t.rig.axial_stress(t.sim) < stress) {
+    c.advance(t.sim, t.rig);
+    out.v.push_back(t.rig.platen_velocity(t.sim));
+    const double rise = c.rate * t.sim.st.time;
+    out.worst = std::max(out.worst, std::abs(-t.rig.radial_strain(t.sim) - rise) / rise);
+  }
+  return out;
+}
+double mean(const std::vector<double>& x) {
+  double s = 0;
+  for (double e : x) s += e;
+  return s / static_cast<double>(x.size());
+}
+/// Mean |v_k - v_(k-1)| over the intervals, relative to the mean rate.
+double swing(const std::vector<double>& v) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k < v.size(); ++k) d.push_back(std::abs(v[k] - v[k - 1]));
+  return mean(d) / mean(v);
+}
+}  // namespace
+
+TEST_CASE(
+    "rollback: a first trial from a smoothed response and a partial correction keeps the "
+    "platen rate steady before the peak") {
+  // Up to 150 MPa (about half the peak of this specimen). The radial strain answers the platen
+  // with a lag of part of an interval and rings by a few percent, so the first trial that aims
+  // at the target from the latest interval's response alone (memory 0, correction 1) swings:
+  // the rate alternates between fast and slow intervals and now and then backs the platen off.
+  const rate_record plain = rollback_rates(0.0, 1.0, 150e6);
+  const rate_record smooth = rollback_rates(0.75, 0.3, 150e6);
+  const auto negatives = [](const std::vector<double>& v) {
+    return std::count_if(v.begin(), v.end(), [](double x) { return x < 0; });
+  };
+  MESSAGE("memory 0, correction 1: " << plain.v.size() << " intervals, swing " << swing(plain.v)
+                                     << ", " << negatives(plain.v) << " backing off, worst error "
+                                     << plain.worst);
+  MESSAGE("memory 0.75, correction 0.3: " << smooth.v.size() << " intervals, swing "
+                                          << swing(smooth.v) << ", " << negatives(smooth.v)
+                                          << " backing off, worst error " << smooth.worst);
+  // Measured (seed 1): swing 0.31 with 1 interval backing off, against 0.057 with none.
+  CHECK(smooth.v.size() >= 25);  // the same test, to about the same stress
+  CHECK(plain.v.size() >= 25);
+  CHECK(swing(smooth.v) < 0.12);
+  CHECK(swing(smooth.v) < 0.5 * swing(plain.v));
+  CHECK(negatives(smooth.v) == 0);
+  // Both held the radial strain within the 5% tolerance at every interval's end.
+  CHECK(smooth.worst <= 0.05 * (1 + 1e-9));
+  CHECK(plain.worst <= 0.05 * (1 + 1e-9));
+}
+
 TEST_CASE("paper_ucs: the automatic interval is four P-wave transits, at least 1000 steps") {
   // By hand: c = sqrt(E_p / rho) = sqrt(146e9 / 2742) = 7296.9 m/s, 4 H / c = 78.39 us.
   const lab::paper_parameters p;  // Table 2
@@ -459,6 +528,16 @@ TEST_CASE("controllers refuse bad parameters, naming them") {
     r.initial_velocity = 0;
     m = start_error(r);
     CHECK(names(m, "rollback_initial_velocity"));
+    r = {};
+    r.response_memory = 1;
+    m = start_error(r);
+    CHECK(names(m, "rollback_response_memory"));
+    CHECK(names(m, "[0, 1)"));
+    r = {};
+    r.correction = 0;
+    m = start_error(r);
+    CHECK(names(m, "rollback_correction"));
+    CHECK(names(m, "(0, 1]"));
   }
   {
     control::rollback<control::okubo> r;  // the same checks whatever the feedback

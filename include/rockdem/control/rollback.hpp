@@ -21,12 +21,20 @@ namespace rockdem::control {
 
 /// @brief Interval control with rollback.
 ///
-/// Target y*(t) = y0 + rate (t - t0). For an interval of T = interval * dt, the first trial
-/// rate comes from the last accepted interval's response dy/d(displacement); if the end error
-/// |y - y*| exceeds `tolerance` * max(|y*|, rate T) (paper: 5% of the target), the state is
-/// restored and the rate corrected by the secant method on the two latest trials (the response
-/// is monotone in the rate over one interval). After the peak the corrected rate turns negative
-/// and the platen backs off. After `max_reruns` failed trials the run stops with control_error.
+/// Target y*(t) = y0 + rate (t - t0). For an interval of T = interval * dt the trials aim at
+/// y_start + rate T + correction (y*(t_start) - y_start) (within half the tolerance band of
+/// y*(t_start + T)); the first trial's rate comes from the response dy/d(displacement) of the
+/// accepted intervals, weighted by response_memory. If the end error |y - y*| exceeds
+/// `tolerance` * max(|y*|, rate T) (paper: 5% of the target), the state is restored and the rate
+/// corrected by the secant method on the two latest trials (the response is monotone in the rate
+/// over one interval). After the peak the corrected rate turns negative and the platen backs off.
+/// After `max_reruns` failed trials the interval is halved; see advance().
+///
+/// The paper (section 3.2) gives the tolerance and the interval, not how the rate is revised.
+/// response_memory = 0 with correction = 1 is the dead-beat rule used here before 2026-12-21;
+/// at the paper's size it made the platen alternate between bursts at the advance limit and
+/// standstill, and E read off the curve came out 3.8-5.2% above the axial control's
+/// (docs/accuracy-cost.md).
 template <class Feedback = radial_strain>
 struct rollback {
   Feedback feedback{};
@@ -48,9 +56,25 @@ struct rollback {
   /// stress wave's transit of the specimen); backing off after the peak is what needs speed.
   double max_advance_velocity = std::numeric_limits<double>::infinity();
   double initial_velocity = 0.05;  ///< m/s, the first interval's first trial
+  /// @brief Weight m in [0, 1) of the earlier intervals in the response dy/d(displacement) that
+  /// sets each interval's first trial: the response is (sum of m^k dy_k) / (sum of m^k v_k T_k)
+  /// over the accepted intervals, k = 0 the latest. 0: the latest interval alone (the rule
+  /// before 2026-12-21). One interval's ratio is noise where the platen hardly moved (the radial
+  /// strain still rings and creeps), and a first trial from it swings the platen between bursts
+  /// and standstill.
+  double response_memory = 0.75;
+  /// @brief Share k in (0, 1] of the error at an interval's start that its trials set out to
+  /// correct: they aim at y_start + rate T + k (y*(t_start) - y_start), kept within half the
+  /// tolerance band around the target y*(t_start + T); acceptance is still judged against the
+  /// target. 1: the trials aim at the target itself (the rule before 2026-12-21). The radial
+  /// strain lags the platen by part of an interval, so a full correction overshoots and the rate
+  /// alternates between intervals; at the peak a secant search that corrects a band-edge error in
+  /// one interval drives the platen into the specimen.
+  double correction = 0.3;
 
   double y0 = 0, t0 = 0, velocity = 0, response = 0;  // response: dy per metre of platen travel
-  double max_error = 0;                               ///< largest accepted relative error
+  double sum_dy = 0, sum_travel = 0;  ///< the response's weighted sums (response_memory)
+  double max_error = 0;               ///< largest accepted relative error
   /// @brief Optional: told of every trial (start time, trial number, rate, relative error).
   std::function<void(double, int, double, double)> on_trial;
 
@@ -61,6 +85,10 @@ struct rollback {
     if (!(max_advance_velocity > 0.0))  // infinity allowed: no limit beyond max_velocity
       detail::throw_range("rollback_max_advance_velocity", max_advance_velocity, "(0, inf]");
     require_positive("rollback_initial_velocity", initial_velocity);
+    if (!(response_memory >= 0.0 && response_memory < 1.0))
+      detail::throw_range("rollback_response_memory", response_memory, "[0, 1)");
+    if (!(correction > 0.0 && correction <= 1.0))
+      detail::throw_range("rollback_correction", correction, "(0, 1]");
     if (interval == 0) throw parameter_error("rollback interval = 0 steps; allowed range [1, inf)");
     if (max_reruns < 1)
       throw parameter_error("rollback max_reruns = " + std::to_string(max_reruns) +
@@ -75,6 +103,7 @@ struct rollback {
     t0 = s.st.time;
     velocity = initial_velocity;
     response = 0;
+    sum_dy = sum_travel = 0;
     current_ = interval;
     r.set_platen_velocity(s, velocity);
   }
@@ -119,6 +148,8 @@ struct rollback {
     ar(c.t0, "rollback.t0");
     ar(c.velocity, "rollback.velocity");
     ar(c.response, "rollback.response");
+    ar(c.sum_dy, "rollback.sum_dy");
+    ar(c.sum_travel, "rollback.sum_travel");
     ar(c.max_error, "rollback.max_error");
     ar(c.current_, "rollback.current_interval");
   }
@@ -144,10 +175,18 @@ private:
     const double y_start = feedback(s, r);
     const double goal = target(s.st.time + T);
     const double scale = std::max(std::abs(goal), rate * T);
+    // What the trials aim at: the target itself, or with correction < 1 the target's rate plus
+    // that share of the start's error, kept inside half the tolerance band around the target.
+    double aim = goal;
+    if (correction != 1.0) {
+      const double band = 0.5 * tolerance * scale;
+      aim = std::clamp(y_start + rate * T + correction * (target(s.st.time) - y_start), goal - band,
+                       goal + band);
+    }
     double v = velocity;
     if (response > 0)
-      v = std::clamp((goal - y_start) / (response * T), -max_velocity, advance_limit());
-    double v_prev = 0, f_prev = 0;
+      v = std::clamp((aim - y_start) / (response * T), -max_velocity, advance_limit());
+    double v_prev = 0, miss_prev = 0;
     bool have_prev = false;
     double best_v = v, best_f = INFINITY;
     for (int trial = 0;; ++trial) {
@@ -158,7 +197,9 @@ private:
       if (on_trial) on_trial(s.st.time - T, trial, v, f / scale);
       if (std::abs(f) <= tolerance * scale) {
         max_error = std::max(max_error, std::abs(f) / scale);
-        if (v != 0) response = (y_end - y_start) / (v * T);
+        sum_dy = response_memory * sum_dy + (y_end - y_start);
+        sum_travel = response_memory * sum_travel + v * T;
+        if (sum_travel != 0) response = sum_dy / sum_travel;
         if (!(response > 0)) response = 0;  // past the peak: fall back to the secant next time
         velocity = v;
         ++r.intervals;
@@ -178,17 +219,19 @@ private:
         ++r.intervals;
         return true;
       }
-      // Next rate: secant on the two latest trials, else the response seen in this trial.
+      // Next rate: secant on the two latest trials' misses of the aim, else the response seen
+      // in this trial.
+      const double miss = y_end - aim;
       double next;
-      if (have_prev && f != f_prev) {
-        next = v - f * (v - v_prev) / (f - f_prev);
+      if (have_prev && miss != miss_prev) {
+        next = v - miss * (v - v_prev) / (miss - miss_prev);
       } else {
         const double resp = v != 0 ? (y_end - y_start) / (v * T) : 0.0;
-        next = resp > 0 ? (goal - y_start) / (resp * T)
-                        : v - std::copysign(0.5 * std::max(std::abs(v), 1e-3), f);
+        next = resp > 0 ? (aim - y_start) / (resp * T)
+                        : v - std::copysign(0.5 * std::max(std::abs(v), 1e-3), miss);
       }
       v_prev = v;
-      f_prev = f;
+      miss_prev = miss;
       have_prev = true;
       v = std::clamp(next, -max_velocity, advance_limit());
     }

@@ -42,6 +42,12 @@ struct loading_options {
   /// Class I); an advance limit of 1 m/s still left spikes that raised the UCS by 7% (331 MPa,
   /// and Class I at 2% tolerance), 0.25 m/s gave Class II at 308-314 MPa in the same runs.
   double max_advance_velocity = 0;
+  /// @brief Rollback: weight of the earlier intervals in the response that sets each interval's
+  /// first trial (control::rollback::response_memory).
+  double response_memory = 0.75;
+  /// @brief Rollback: share of the error at an interval's start that its first trial corrects
+  /// (control::rollback::correction).
+  double correction = 0.3;
   double servo_time = 5e-4;         ///< s, servo response time tau
   double okubo_alpha = 0.5;         ///< with E = 100 GPa (alpha >= 0.7 runs away pre-peak)
   double ae_rate = 2000;            ///< J/m/s, AE-rate control
@@ -67,6 +73,13 @@ struct loading_options {
         .real("max_advance_velocity", max_advance_velocity, 0, 1000,
               "radial control (rollback): platen speed limit when compressing, m/s (0: five "
               "times radial_strain_rate x height / 0.3)")
+        .real("response_memory", response_memory, 0, 0.99,
+              "radial control (rollback): weight of the earlier intervals in the response that "
+              "sets each interval's first platen rate (0: the latest interval alone)")
+        .real("correction", correction, 0, 1,
+              "radial control (rollback): share of the radial-strain error at an interval's "
+              "start that its first trial corrects (1: all of it)",
+              true)
         .real("servo_time", servo_time, 0, 1, "servo response time, s", true)
         .real("okubo_alpha", okubo_alpha, 0, 10, "Okubo's alpha")
         .real("ae_rate", ae_rate, 0, 1e6, "target AE energy rate, J/m/s", true)
@@ -112,8 +125,8 @@ template <class Ar, class L>
   requires std::same_as<std::remove_const_t<L>, loading_options>
 void describe(Ar& ar, L& l) {
   auto& [control, platen_velocity, radial_strain_rate, interval, tolerance, max_velocity,
-         max_advance_velocity, servo_time, okubo_alpha, ae_rate, record_every, stop_fraction,
-         max_axial_strain, energy_audit] = l;
+         max_advance_velocity, response_memory, correction, servo_time, okubo_alpha, ae_rate,
+         record_every, stop_fraction, max_axial_strain, energy_audit] = l;
   ar(control, "control");
   ar(platen_velocity, "platen_velocity");
   ar(radial_strain_rate, "radial_strain_rate");
@@ -121,6 +134,8 @@ void describe(Ar& ar, L& l) {
   ar(tolerance, "tolerance");
   ar(max_velocity, "max_velocity");
   ar(max_advance_velocity, "max_advance_velocity");
+  ar(response_memory, "response_memory");
+  ar(correction, "correction");
   ar(servo_time, "servo_time");
   ar(okubo_alpha, "okubo_alpha");
   ar(ae_rate, "ae_rate");
@@ -367,6 +382,8 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       c.max_velocity = l.max_velocity;
       c.initial_velocity = l.radial_strain_rate * H / nu;
       c.max_advance_velocity = advance_limit(l, c.initial_velocity);
+      c.response_memory = l.response_memory;
+      c.correction = l.correction;
       try {
         out.why = drive(c);
       } catch (...) {
