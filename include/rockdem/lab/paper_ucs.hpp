@@ -178,9 +178,13 @@ struct paper_ucs_section {
   }
 };
 
+/// @brief Format of the `paper_ucs` section: 2 since loading_options gained response_memory and
+/// correction (2026-12-21); a version-1 file is refused by name.
+inline constexpr std::uint32_t paper_ucs_section_version = 2;
+
 inline paper_ucs_section read_paper_ucs_section(const io::run_checkpoint& c) {
   paper_ucs_section s;
-  io::section_reader in(c, "paper_ucs", 1);
+  io::section_reader in(c, "paper_ucs", paper_ucs_section_version);
   in(s, "paper_ucs");
   in.finish();
   return s;
@@ -347,7 +351,7 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       io::section_writer w;
       w(paper_ucs_detail::paper_ucs_section{{p, l, local}, wall(), out.specimen.seconds},
         "paper_ucs");
-      c.add("paper_ucs", 1, std::move(w).bytes());
+      c.add("paper_ucs", paper_ucs_section_version, std::move(w).bytes());
       add_compression(c, t, controller, now);
       if (ck.add_sections) ck.add_sections(c);
       io::save_run_checkpoint(ck.file, c);

@@ -224,6 +224,10 @@ stop_reason run_compression(compression_test<M>& t, Controller& controller,
                          [](const auto&, const auto&, const auto&) {});
 }
 
+/// @brief Format of the `controller` section: 2 since control::rollback keeps the sums of its
+/// response (2026-12-21); a version-1 file is refused by name, whatever the controller.
+inline constexpr std::uint32_t controller_section_version = 2;
+
 /// @brief Add a compression run to a run checkpoint: the simulation (sections `state` and
 /// `time_step`, io::add_simulation), the rig, the controller's state and `run`. Call it where
 /// run_compression calls `between`.
@@ -237,7 +241,7 @@ void add_compression(io::run_checkpoint& c, const compression_test<M>& t,
   };
   io::add_simulation(c, t.sim);
   c.add("rig", 1, fields(t.rig, "rig"));
-  c.add("controller", 1, fields(controller, "controller"));
+  c.add("controller", controller_section_version, fields(controller, "controller"));
   c.add("compression_run", 1, fields(run, "compression_run"));
 }
 
@@ -276,7 +280,7 @@ void load_compression(const io::run_checkpoint& c, compression_test<M>& t, Contr
   }
   Controller ctl = controller;
   {
-    io::section_reader in(c, "controller", 1);
+    io::section_reader in(c, "controller", controller_section_version);
     in(ctl, "controller");
     in.finish();
   }
