@@ -23,8 +23,9 @@ namespace rockdem::control {
 ///
 /// Target y*(t) = y0 + rate (t - t0). For an interval of T = interval * dt the trials aim at
 /// y_start + rate T + correction (y*(t_start) - y_start) (within half the tolerance band of
-/// y*(t_start + T)); the first trial's rate comes from the response dy/d(displacement) of the
-/// accepted intervals, weighted by response_memory. If the end error |y - y*| exceeds
+/// y*(t_start + T)) when the feedback lags its target, at y*(t_start + T) itself when it is
+/// ahead; the first trial's rate comes from the response dy/d(displacement) of
+/// the accepted intervals, weighted by response_memory. If the end error |y - y*| exceeds
 /// `tolerance` * max(|y*|, rate T) (paper: 5% of the target), the state is restored and the rate
 /// corrected by the secant method on the two latest trials (the response is monotone in the rate
 /// over one interval). After the peak the corrected rate turns negative and the platen backs off.
@@ -63,13 +64,18 @@ struct rollback {
   /// strain still rings and creeps), and a first trial from it swings the platen between bursts
   /// and standstill.
   double response_memory = 0.75;
-  /// @brief Share k in (0, 1] of the error at an interval's start that its trials set out to
-  /// correct: they aim at y_start + rate T + k (y*(t_start) - y_start), kept within half the
-  /// tolerance band around the target y*(t_start + T); acceptance is still judged against the
-  /// target. 1: the trials aim at the target itself (the rule before 2026-12-21). The radial
-  /// strain lags the platen by part of an interval, so a full correction overshoots and the rate
-  /// alternates between intervals; at the peak a secant search that corrects a band-edge error in
-  /// one interval drives the platen into the specimen.
+  /// @brief Share k in (0, 1] of a lag at an interval's start that its trials set out to make
+  /// up: while the feedback is behind its target they aim at y_start + rate T + k (y*(t_start) -
+  /// y_start), kept within half the tolerance band around the target y*(t_start + T); while it
+  /// is ahead (the specimen dilating faster than asked: cracking) they aim at the target itself,
+  /// so that the platen backs off in full. Acceptance is judged against the target either way.
+  /// 1: the trials always aim at the target (the rule before 2026-12-21). The radial strain lags
+  /// the platen by part of an interval, so making up a whole lag in one interval overshoots and
+  /// the rate alternates between intervals; at the peak a secant search that makes up a
+  /// band-edge lag in one interval drives the platen into the specimen. Tried at the paper's size
+  /// (docs/accuracy-cost.md): a lead, too, corrected in part let seeds 4 and 5 of five fail as
+  /// Class I; a lead corrected in part up to half the band, in full beyond, read seed 5's E 7%
+  /// high.
   double correction = 0.3;
 
   double y0 = 0, t0 = 0, velocity = 0, response = 0;  // response: dy per metre of platen travel
@@ -175,13 +181,13 @@ private:
     const double y_start = feedback(s, r);
     const double goal = target(s.st.time + T);
     const double scale = std::max(std::abs(goal), rate * T);
-    // What the trials aim at: the target itself, or with correction < 1 the target's rate plus
-    // that share of the start's error, kept inside half the tolerance band around the target.
+    // What the trials aim at: the target itself, or with correction < 1 and the feedback behind
+    // its target the target's rate plus that share of the lag, inside half the tolerance band.
     double aim = goal;
-    if (correction != 1.0) {
+    const double lag = target(s.st.time) - y_start;  // > 0: the feedback is behind its target
+    if (correction != 1.0 && lag > 0) {
       const double band = 0.5 * tolerance * scale;
-      aim = std::clamp(y_start + rate * T + correction * (target(s.st.time) - y_start), goal - band,
-                       goal + band);
+      aim = std::clamp(y_start + rate * T + correction * lag, goal - band, goal + band);
     }
     double v = velocity;
     if (response > 0)

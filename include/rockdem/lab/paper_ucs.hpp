@@ -351,7 +351,7 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       io::section_writer w;
       w(paper_ucs_detail::paper_ucs_section{{p, l, local}, wall(), out.specimen.seconds},
         "paper_ucs");
-      c.add("paper_ucs", paper_ucs_section_version, std::move(w).bytes());
+      c.add("paper_ucs", paper_ucs_detail::paper_ucs_section_version, std::move(w).bytes());
       add_compression(c, t, controller, now);
       if (ck.add_sections) ck.add_sections(c);
       io::save_run_checkpoint(ck.file, c);
