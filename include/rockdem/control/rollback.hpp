@@ -24,8 +24,8 @@ namespace rockdem::control {
 /// Target y*(t) = y0 + rate (t - t0). For an interval of T = interval * dt the trials aim at
 /// y_start + rate T + correction (y*(t_start) - y_start) (within half the tolerance band of
 /// y*(t_start + T)) when the feedback lags its target, at y*(t_start + T) itself when it is
-/// ahead; the first trial's rate comes from the response dy/d(displacement) of
-/// the accepted intervals, weighted by response_memory. If the end error |y - y*| exceeds
+/// ahead; the first trial's rate comes from the response dy/d(displacement) of the accepted
+/// intervals, weighted by response_memory. If the end error |y - y*| exceeds
 /// `tolerance` * max(|y*|, rate T) (paper: 5% of the target), the state is restored and the rate
 /// corrected by the secant method on the two latest trials (the response is monotone in the rate
 /// over one interval). After the peak the corrected rate turns negative and the platen backs off.
@@ -34,7 +34,8 @@ namespace rockdem::control {
 /// The paper (section 3.2) gives the tolerance and the interval, not how the rate is revised.
 /// response_memory = 0 with correction = 1 is the dead-beat rule used here before 2026-12-21;
 /// at the paper's size it made the platen alternate between bursts at the advance limit and
-/// standstill, and E read off the curve came out 3.8-5.2% above the axial control's
+/// standstill, and E read off the curve came out 2.8-5.2% above the axial control's on five
+/// seeds, against 1.2-1.6% on four of them and 3.9% on the fifth with the defaults since
 /// (docs/accuracy-cost.md).
 template <class Feedback = radial_strain>
 struct rollback {
