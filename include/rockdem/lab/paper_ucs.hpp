@@ -43,11 +43,11 @@ struct loading_options {
   /// and Class I at 2% tolerance), 0.25 m/s gave Class II at 308-314 MPa in the same runs.
   double max_advance_velocity = 0;
   /// @brief Rollback: weight of the earlier intervals in the response that sets each interval's
-  /// first trial (control::rollback::response_memory).
-  double response_memory = 0.75;
-  /// @brief Rollback: share of the error at an interval's start that its first trial corrects
-  /// (control::rollback::correction).
-  double correction = 0.3;
+  /// first trial (control::rollback::response_memory; its default).
+  double response_memory = control::rollback<>{}.response_memory;
+  /// @brief Rollback: share of a lag of the radial strain at an interval's start that its trials
+  /// make up (control::rollback::correction; its default).
+  double correction = control::rollback<>{}.correction;
   double servo_time = 5e-4;         ///< s, servo response time tau
   double okubo_alpha = 0.5;         ///< with E = 100 GPa (alpha >= 0.7 runs away pre-peak)
   double ae_rate = 2000;            ///< J/m/s, AE-rate control
@@ -77,8 +77,8 @@ struct loading_options {
               "radial control (rollback): weight of the earlier intervals in the response that "
               "sets each interval's first platen rate (0: the latest interval alone)")
         .real("correction", correction, 0, 1,
-              "radial control (rollback): share of the radial-strain error at an interval's "
-              "start that its first trial corrects (1: all of it)",
+              "radial control (rollback): share of a lag of the radial strain at an interval's "
+              "start that its trials make up, a lead always in full (1: all of it)",
               true)
         .real("servo_time", servo_time, 0, 1, "servo response time, s", true)
         .real("okubo_alpha", okubo_alpha, 0, 10, "Okubo's alpha")
