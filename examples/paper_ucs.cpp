@@ -153,13 +153,19 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   progress(test.rig, o.wall_seconds, true);
 
   const auto& curve = test.rig.curve;
-  const lab::ucs_results res = lab::analyse(curve);
+  const lab::ucs_results res = lab::analyse(curve, lab::four_transits(p.model, test.rig.height));
   io::json_writer j;
   j.begin_object();
   j.key("ucs_MPa").value(res.ucs / 1e6);
   j.key("youngs_modulus_GPa").value(res.elastic ? res.elastic->youngs_modulus / 1e9 : NAN);
   j.key("poissons_ratio").value(res.elastic ? res.elastic->poissons_ratio : NAN);
   if (!res.elastic) j.key("elastic_constants_error").value(res.elastic_error);
+  // The same secants on the curve averaged over the axial mode's period (four P-wave transits):
+  // the reading to use under a radial control, whose rate changes set the stress ringing.
+  const auto& sm = res.elastic_smoothed;
+  j.key("youngs_modulus_smoothed_GPa").value(sm ? sm->youngs_modulus / 1e9 : NAN);
+  j.key("poissons_ratio_smoothed").value(sm ? sm->poissons_ratio : NAN);
+  j.key("smoothing_window_s").value(res.smoothing_window);
   j.key("behaviour").value(measure::to_string(res.behaviour));
   j.key("control").value(p.loading.control);
   lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, o.wall_seconds, test.rig.rerun_steps);

@@ -478,6 +478,8 @@ TEST_CASE("paper_ucs: the automatic interval is four P-wave transits, at least 1
   REQUIRE(l.interval == 0);
   const double four_transits = 4 * 0.143 / std::sqrt(146e9 / 2742.0);
   CHECK(four_transits == doctest::Approx(78.39e-6).epsilon(1e-4));
+  // The same time is the window of the smoothed secant moduli (paper_ucs's summary).
+  CHECK(lab::four_transits(p, 0.143) == doctest::Approx(four_transits).epsilon(1e-12));
   CHECK(lab::rollback_interval(l, p, 0.143, 9e-8) == 1000);       // 871 steps: the floor
   CHECK(lab::rollback_interval(l, p, 0.143, 4.1117e-8) == 2000);  // 1906.5 (the paper's size)
   CHECK(lab::rollback_interval(l, p, 0.143, 2e-8) == 4000);       // 3919.6, up to 500s

@@ -6,12 +6,17 @@
 //  - the refusal when the radial strain reaches -0.01% only after 50% of the peak;
 //  - Class I (axial strain keeps growing after the peak) against Class II (it falls back while
 //    the stress falls, path OABDE of Fig 1), and the borderline cases of the tolerance;
-//  - the index of the peak.
+//  - the index of the peak;
+//  - the secants on the curve averaged over a window (smoothed_secant_moduli): a linear loading
+//    in time with a ringing of the stress whose period is the window gets E and nu back exactly,
+//    where the raw secant misses by the ringing.
 #include <rockdem/measure/curve.hpp>
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -106,6 +111,61 @@ TEST_CASE("secant moduli: radial strain reaching -0.01% only after 50% of the pe
   for (int i = 0; i <= 10; ++i) stiff.push_back(pt(1e-4 * i, -1e-6 * i, 1e7 * i));
   CHECK_THROWS_AS((void)rockdem::measure::secant_moduli(stiff), rockdem::parameter_error);
   CHECK_THROWS_AS((void)rockdem::measure::secant_moduli({}), rockdem::parameter_error);
+}
+
+TEST_CASE("smoothed secant moduli: a ringing whose period is the window averages out exactly") {
+  // By hand: stress s(t) = R t + A sin(2 pi t / P), strains e1 = R t / E, e2 = -nu e1, sampled
+  // every dt with P = 11 dt. The window P gives a half-width of floor(5.5) = 5 points: 11
+  // samples, one whole period, over which the sine sums to 0 (equally spaced samples of a full
+  // period), and a centred mean keeps the straight part. So E and nu come back to rounding.
+  // The raw secant's upper point falls where R t + A sin(...) first reaches half the peak, off
+  // the straight line by up to A.
+  constexpr double dt = 8e-6, P = 11 * dt, R = 6.25e10;  // Pa/s: 200 MPa at point 400
+  constexpr double A = 3e6;                              // Pa, 1.5% of the peak
+  constexpr double pi = 3.141592653589793;
+  std::vector<curve_point> c;
+  const int n = 400;  // to the peak, then a drop
+  for (int i = 0; i <= n + 20; ++i) {
+    const double t = i * dt;
+    const double ramp = i <= n ? R * t : R * n * dt * (1.0 - 0.02 * (i - n));
+    curve_point q = pt(ramp / E, -nu * ramp / E, ramp + A * std::sin(2 * pi * t / P + 0.7));
+    q.time = t;
+    q.step = static_cast<std::uint64_t>(i) * 200;
+    c.push_back(q);
+  }
+  const auto raw = rockdem::measure::secant_moduli(c);
+  const auto sm = rockdem::measure::smoothed_secant_moduli(c, P);
+  MESSAGE("raw E " << raw.youngs_modulus / 1e9 << " GPa, nu " << raw.poissons_ratio
+                   << "; smoothed E " << sm.youngs_modulus / 1e9 << " GPa, nu "
+                   << sm.poissons_ratio);
+  CHECK(rel(raw.youngs_modulus, E) > 0.005);  // the case is one the smoothing has to fix
+  CHECK(rel(sm.youngs_modulus, E) < 1e-9);
+  CHECK(rel(sm.poissons_ratio, nu) < 1e-9);
+  // The upper point is at half the recorded peak (the UCS, ringing included).
+  double top = 0;
+  for (const auto& q : c) top = std::max(top, q.axial_stress);
+  CHECK(rel(sm.stress_high, 0.5 * top) < 1e-12);
+  // A window of less than two spacings, or none, leaves the curve as it is.
+  const auto same = rockdem::measure::moving_average(c, 1.9 * dt);
+  const auto none = rockdem::measure::moving_average(c, 0);
+  int changed = 0;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    changed +=
+        (same[i].axial_stress != c[i].axial_stress) + (none[i].axial_stress != c[i].axial_stress);
+  CHECK(changed == 0);
+  // The half-width shrinks at the ends to stay centred: point 0 as it was, point 1 the mean of
+  // points 0-2, point 7 the mean of points 2-12.
+  const auto avg = rockdem::measure::moving_average(c, P);
+  CHECK(avg[0].axial_stress == c[0].axial_stress);
+  CHECK(avg[1].axial_stress ==
+        doctest::Approx((c[0].axial_stress + c[1].axial_stress + c[2].axial_stress) / 3));
+  double m7 = 0;
+  for (int i = 2; i <= 12; ++i) m7 += c[static_cast<std::size_t>(i)].axial_stress / 11;
+  CHECK(avg[7].axial_stress == doctest::Approx(m7));
+  // On a curve without ringing (the synthetic one, 1 us apart) the smoothed reading is the raw.
+  auto smooth = synthetic(false);
+  for (std::size_t i = 0; i < smooth.size(); ++i) smooth[i].time = 1e-6 * static_cast<double>(i);
+  CHECK(rel(rockdem::measure::smoothed_secant_moduli(smooth, 9e-6).youngs_modulus, E) < 1e-9);
 }
 
 TEST_CASE("classify: Class I when the axial strain keeps growing, Class II when it falls back") {

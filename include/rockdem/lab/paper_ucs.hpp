@@ -256,6 +256,13 @@ struct ucs_outcome {
   std::optional<observe::energy_audit_report> energy_audit;
 };
 
+/// @brief Four transits of a P wave (speed sqrt(E_p / density)) over the specimen height, s: about
+/// the period of the specimen's axial mode between the platens (the radial control's stress rings
+/// at 82-107 us at the paper's size, where this gives 78 us).
+inline double four_transits(const paper_parameters& p, double height) {
+  return 4.0 * height / std::sqrt(p.youngs_GPa * 1e9 / p.density);
+}
+
 /// @brief The interval of the radial controls: `l.interval`, or when that is 0 the larger of
 /// 1000 steps and the time a P wave (speed sqrt(E_p / density)) takes to cross the specimen
 /// height four times, rounded up to a multiple of 500 steps. Within a shorter interval the radial
@@ -267,8 +274,7 @@ struct ucs_outcome {
 inline std::uint64_t rollback_interval(const loading_options& l, const paper_parameters& p,
                                        double height, double dt) {
   if (l.interval > 0) return static_cast<std::uint64_t>(l.interval);
-  const double c = std::sqrt(p.youngs_GPa * 1e9 / p.density);
-  const double transits = 4.0 * height / c / dt;
+  const double transits = four_transits(p, height) / dt;
   const auto n = static_cast<std::uint64_t>(std::ceil(transits / 500.0)) * 500;
   return std::max<std::uint64_t>(1000, n);
 }
@@ -285,11 +291,19 @@ struct ucs_results {
   double ucs = 0;  ///< Pa
   std::optional<measure::elastic_constants> elastic;
   std::string elastic_error;  ///< why E and nu could not be read, if so
+  /// @brief The same secants on the curve averaged over `smoothing_window` seconds
+  /// (measure::smoothed_secant_moduli), when that is > 0.
+  std::optional<measure::elastic_constants> elastic_smoothed;
+  double smoothing_window = 0;
   measure::behaviour behaviour = measure::behaviour::class_I;
   std::size_t peak = 0;  ///< index of the peak in the curve
 };
 
-inline ucs_results analyse(const std::vector<measure::curve_point>& curve) {
+/// @brief UCS, E and nu (section 3.1) and the class read off the curve; with
+/// `smoothing_window` > 0 (s; the paper_ucs program gives four_transits) E and nu also on the
+/// curve averaged over that window.
+inline ucs_results analyse(const std::vector<measure::curve_point>& curve,
+                           double smoothing_window = 0) {
   ucs_results r;
   r.peak = measure::peak_index(curve);
   r.ucs = curve[r.peak].axial_stress;
@@ -297,6 +311,14 @@ inline ucs_results analyse(const std::vector<measure::curve_point>& curve) {
     r.elastic = measure::secant_moduli(curve);
   } catch (const parameter_error& e) {
     r.elastic_error = e.what();
+  }
+  r.smoothing_window = smoothing_window;
+  if (smoothing_window > 0) {
+    try {
+      r.elastic_smoothed = measure::smoothed_secant_moduli(curve, smoothing_window);
+    } catch (const parameter_error&) {
+      // As a rule for the unsmoothed reading's reason, which elastic_error reports.
+    }
   }
   r.behaviour = measure::classify(curve);
   return r;

@@ -61,23 +61,17 @@ inline curve_point lerp(const curve_point& a, const curve_point& b, double s) {
   p.axial_stress = a.axial_stress + s * (b.axial_stress - a.axial_stress);
   return p;
 }
-}  // namespace detail
 
-/// @brief E and nu as secants between the point where the radial strain first reaches
-/// `radial_threshold` (paper: -0.01% = -1e-4) and the point where the stress first reaches
-/// `fraction` (paper: 0.5) of the peak, both on the pre-peak branch, linearly interpolated.
-inline elastic_constants secant_moduli(const std::vector<curve_point>& c,
-                                       double radial_threshold = -1e-4, double fraction = 0.5) {
-  const std::size_t ip = peak_index(c);
-  const double target = fraction * c[ip].axial_stress;
+/// The secant of secant_moduli on `c` up to point `last`, the upper point at stress `target`.
+inline elastic_constants secant_between(const std::vector<curve_point>& c, std::size_t last,
+                                        double target, double radial_threshold) {
   std::optional<curve_point> lo, hi;
-  for (std::size_t i = 1; i <= ip; ++i) {
+  for (std::size_t i = 1; i <= last; ++i) {
     const auto &a = c[i - 1], &b = c[i];
     if (!lo && b.radial_strain <= radial_threshold && a.radial_strain > radial_threshold)
-      lo = detail::lerp(a, b,
-                        (radial_threshold - a.radial_strain) / (b.radial_strain - a.radial_strain));
+      lo = lerp(a, b, (radial_threshold - a.radial_strain) / (b.radial_strain - a.radial_strain));
     if (!hi && b.axial_stress >= target && a.axial_stress < target)
-      hi = detail::lerp(a, b, (target - a.axial_stress) / (b.axial_stress - a.axial_stress));
+      hi = lerp(a, b, (target - a.axial_stress) / (b.axial_stress - a.axial_stress));
   }
   if (!lo)
     throw parameter_error("secant moduli: the radial strain never reaches -0.01% before the peak");
@@ -92,6 +86,59 @@ inline elastic_constants secant_moduli(const std::vector<curve_point>& c,
   e.stress_low = lo->axial_stress;
   e.stress_high = hi->axial_stress;
   return e;
+}
+}  // namespace detail
+
+/// @brief E and nu as secants between the point where the radial strain first reaches
+/// `radial_threshold` (paper: -0.01% = -1e-4) and the point where the stress first reaches
+/// `fraction` (paper: 0.5) of the peak, both on the pre-peak branch, linearly interpolated.
+inline elastic_constants secant_moduli(const std::vector<curve_point>& c,
+                                       double radial_threshold = -1e-4, double fraction = 0.5) {
+  const std::size_t ip = peak_index(c);
+  return detail::secant_between(c, ip, fraction * c[ip].axial_stress, radial_threshold);
+}
+
+/// @brief The curve with its two strains and its stress replaced, point by point, by their mean
+/// over the points within `window` / 2 seconds on either side, the half-width shrunk at the two
+/// ends so that it stays centred (a straight stretch of the curve is kept exactly). The curve is
+/// taken as recorded at a fixed number of steps (lab::rig); the half-width in points is
+/// floor(window / 2 / (mean spacing)). window <= 0 (or under two spacings) returns the curve.
+inline std::vector<curve_point> moving_average(const std::vector<curve_point>& c, double window) {
+  const std::size_t n = c.size();
+  if (n < 3 || !(window > 0)) return c;
+  const double spacing = (c.back().time - c.front().time) / static_cast<double>(n - 1);
+  if (!(spacing > 0)) throw parameter_error("moving_average: the curve's time does not advance");
+  const auto h = static_cast<std::size_t>(std::floor(0.5 * window / spacing));
+  if (h == 0) return c;
+  std::vector<double> se(n + 1, 0.0), sr(n + 1, 0.0), ss(n + 1, 0.0);  // prefix sums
+  for (std::size_t i = 0; i < n; ++i) {
+    se[i + 1] = se[i] + c[i].axial_strain;
+    sr[i + 1] = sr[i] + c[i].radial_strain;
+    ss[i + 1] = ss[i] + c[i].axial_stress;
+  }
+  std::vector<curve_point> out = c;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = std::min({h, i, n - 1 - i});
+    const std::size_t a = i - k, b = i + k + 1;
+    const auto m = static_cast<double>(b - a);
+    out[i].axial_strain = (se[b] - se[a]) / m;
+    out[i].radial_strain = (sr[b] - sr[a]) / m;
+    out[i].axial_stress = (ss[b] - ss[a]) / m;
+  }
+  return out;
+}
+
+/// @brief secant_moduli read on the curve averaged over `window` seconds (moving_average), with
+/// the upper point at `fraction` of the recorded curve's own peak (the UCS). With the window one
+/// period of the specimen's axial mode, the ringing that a change of the platen's speed starts
+/// (about 1% of the stress at the paper's size, under the radial control's interval by interval
+/// rate) no longer moves the secant's points; on a smooth curve the reading is unchanged.
+inline elastic_constants smoothed_secant_moduli(const std::vector<curve_point>& c, double window,
+                                                double radial_threshold = -1e-4,
+                                                double fraction = 0.5) {
+  const std::size_t ip = peak_index(c);
+  return detail::secant_between(moving_average(c, window), ip, fraction * c[ip].axial_stress,
+                                radial_threshold);
 }
 
 /// @brief Class I or II from the curve alone (Fig 1): Class II when, after the peak, the axial
