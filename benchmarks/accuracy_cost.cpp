@@ -182,6 +182,9 @@ struct outcome {
   std::uint64_t steps = 0, rerun_steps = 0, reruns = 0, particles = 0, bonds = 0;
   double build_s = 0, wall_s = 0, cpu_s = 0;
   double ucs = NAN, E = NAN, nu = NAN, peak_strain = NAN;
+  /// E read on the curve averaged over four P-wave transits (measure::smoothed_secant_moduli,
+  /// as paper_ucs's youngs_modulus_smoothed_GPa).
+  double E_smoothed = NAN;
   double max_speed = NAN;  ///< largest platen speed recorded up to the peak, m/s
   std::string behaviour;
   std::string stop;
@@ -191,6 +194,7 @@ struct outcome {
   std::vector<measure::curve_point> curve;
   // Errors against the knob's reference, %.
   double e_ucs = NAN, e_E = NAN, e_nu = NAN, e_peak_strain = NAN;
+  double e_E_smoothed = NAN;  ///< against the reference's E_smoothed; not in worst_error
   double e_post_stress = NAN, e_post_strain = NAN;  ///< RMS post-peak, % of the reference peak
   double worst_error = NAN;
 };
@@ -299,10 +303,11 @@ outcome run_ucs(const setting& s) {
   o.reruns = test.rig.reruns;
   o.curve = test.rig.curve;
   if (o.stop != "unstable" && o.curve.size() > 2) {
-    const lab::ucs_results res = lab::analyse(o.curve);
+    const lab::ucs_results res = lab::analyse(o.curve, lab::four_transits(p, so.height));
     o.ucs = res.ucs;
     o.peak_strain = o.curve[res.peak].axial_strain;
     if (res.elastic) o.E = res.elastic->youngs_modulus, o.nu = res.elastic->poissons_ratio;
+    if (res.elastic_smoothed) o.E_smoothed = res.elastic_smoothed->youngs_modulus;
     o.behaviour = measure::to_string(res.behaviour);
     o.max_speed = 0;
     for (std::size_t k = 0; k <= res.peak; ++k)
@@ -372,6 +377,7 @@ void report(const outcome& o);
 void compare(outcome& o, const outcome& ref, bool post_peak) {
   o.e_ucs = err_pct(o.ucs, ref.ucs);
   o.e_E = err_pct(o.E, ref.E);
+  o.e_E_smoothed = err_pct(o.E_smoothed, ref.E_smoothed);
   o.e_nu = err_pct(o.nu, ref.nu);
   o.e_peak_strain = err_pct(o.peak_strain, ref.peak_strain);
   if (post_peak)
@@ -440,7 +446,7 @@ const char* ucs_csv_header =
     "stop,unbalanced_ratio_peak,"
     "platen_imbalance_peak,platen_imbalance_max,err_ucs_pct,err_E_pct,err_nu_pct,"
     "err_peak_strain_pct,err_post_peak_stress_pct,err_post_peak_strain_pct,worst_error_pct,"
-    "reference\n";
+    "reference,E_smoothed_GPa,err_E_smoothed_pct\n";
 
 std::string ucs_csv_row(const outcome& o, bool is_ref) {
   const setting& s = o.s;
@@ -457,7 +463,7 @@ std::string ucs_csv_row(const outcome& o, bool is_ref) {
       fmt(o.unbalanced_peak) + "," + fmt(o.imbalance_peak) + "," + fmt(o.imbalance_max) + "," +
       fmt(o.e_ucs) + "," + fmt(o.e_E) + "," + fmt(o.e_nu) + "," + fmt(o.e_peak_strain) + "," +
       fmt(o.e_post_stress) + "," + fmt(o.e_post_strain) + "," + fmt(o.worst_error) + "," +
-      (is_ref ? "1" : "0") + "\n";
+      (is_ref ? "1" : "0") + "," + fmt(o.E_smoothed / 1e9) + "," + fmt(o.e_E_smoothed) + "\n";
   return r;
 }
 
@@ -512,6 +518,8 @@ void write_ucs_knob(const context& c, const std::string& knob, const std::vector
     json_number(j, "platen_imbalance_peak", o.imbalance_peak);
     json_number(j, "err_ucs_pct", o.e_ucs);
     json_number(j, "err_E_pct", o.e_E);
+    json_number(j, "E_smoothed_GPa", o.E_smoothed / 1e9);
+    json_number(j, "err_E_smoothed_pct", o.e_E_smoothed);
     json_number(j, "err_nu_pct", o.e_nu);
     json_number(j, "err_peak_strain_pct", o.e_peak_strain);
     json_number(j, "err_post_peak_stress_pct", o.e_post_stress);

@@ -40,8 +40,8 @@ table() {
         print "| stepper | dt / bound | steps | CPU s | stable | RMS position err, % | energy error |"
         print "|---|---|---|---|---|---|---|"
       } else if (kind == "radial" || kind == "radial_rate") {
-        print "| setting | steps (+ rerun) | CPU s | class | UCS, MPa | E, GPa | nu | UCS err, % | E err, % | nu err, % | peak strain err, % | post-peak stress RMS, % | post-peak strain RMS, % | worst, % |"
-        print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        print "| setting | steps (+ rerun) | CPU s | class | UCS, MPa | E, GPa | nu | UCS err, % | E err, % | nu err, % | peak strain err, % | post-peak stress RMS, % | post-peak strain RMS, % | worst, % | E smoothed, GPa | E smoothed err, % |"
+        print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
       } else {
         extra = (kind == "rate" || kind == "density")
         printf "%s", "| setting | steps | CPU s | class | UCS, MPa | E, GPa | nu | UCS err, % | E err, % | nu err, % | worst, %"
@@ -72,12 +72,13 @@ table() {
           (v("stable") == "1" ? "yes" : "**no**"), num(v("err_position_pct"), "%.3g"), \
           num(v("energy_error"), "%.2g")
       } else if (kind == "radial" || kind == "radial_rate") {
-        printf "| %s%s | %s (+%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", \
+        printf "| %s%s | %s (+%s) | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", \
           v("label"), ref, v("steps"), v("rerun_steps"), num(v("cpu_s"), "%.1f"), v("class"), \
           num(v("ucs_MPa"), "%.1f"), num(v("E_GPa"), "%.2f"), num(v("nu"), "%.3f"), \
           pct(v("err_ucs_pct")), pct(v("err_E_pct")), pct(v("err_nu_pct")), \
           pct(v("err_peak_strain_pct")), num(v("err_post_peak_stress_pct"), "%.2f"), \
-          num(v("err_post_peak_strain_pct"), "%.2f"), num(v("worst_error_pct"), "%.2f")
+          num(v("err_post_peak_strain_pct"), "%.2f"), num(v("worst_error_pct"), "%.2f"), \
+          num(v("E_smoothed_GPa"), "%.2f"), pct(v("err_E_smoothed_pct"))
       } else {
         printf "| %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s", v("label"), ref, \
           v("steps"), num(v("cpu_s"), "%.1f"), v("class"), num(v("ucs_MPa"), "%.1f"), \
