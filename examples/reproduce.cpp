@@ -254,6 +254,11 @@ struct ucs_run {
   double ucs_controlled = NAN;   ///< then: the highest stress before the platen got there, Pa
   double E() const { return res.elastic ? res.elastic->youngs_modulus : NAN; }
   double nu() const { return res.elastic ? res.elastic->poissons_ratio : NAN; }
+  /// E on the curve averaged over four P-wave transits (lab::analyse, paper_ucs's
+  /// youngs_modulus_smoothed_GPa).
+  double E_smoothed() const {
+    return res.elastic_smoothed ? res.elastic_smoothed->youngs_modulus : NAN;
+  }
   std::uint64_t peak_step() const { return curve[res.peak].step; }
   bool class_II() const { return res.behaviour == measure::behaviour::class_II; }
 };
@@ -273,7 +278,7 @@ ucs_run run_ucs_once(const lab::paper_parameters& p, const std::string& control,
   u.curve = o.test.rig.curve;
   u.local = o.test.rig.local_axial;
   u.cracks = o.test.sim.st.log.cracks;
-  u.res = lab::analyse(u.curve);
+  u.res = lab::analyse(u.curve, lab::four_transits(p, o.test.rig.height));
   u.width = o.test.rig.width;
   u.height = o.test.rig.height;
   u.wall = o.wall_seconds;
@@ -534,6 +539,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
     << "| E (GPa) | " << f(L.E, 2) << " | " << f(T3.E_axial, 2) << " | " << f(T3.E_radial, 2)
     << " | " << f(r.t2_axial.E() / 1e9, 2) << " | " << f(r.t2_radial.E() / 1e9, 2) << " | "
     << f(a.E() / 1e9, 2) << " | " << f(b.E() / 1e9, 2) << " |\n"
+    << "| E on the curve averaged over four P-wave transits (GPa) | | | | "
+    << f(r.t2_axial.E_smoothed() / 1e9, 2) << " | " << f(r.t2_radial.E_smoothed() / 1e9, 2) << " | "
+    << f(a.E_smoothed() / 1e9, 2) << " | " << f(b.E_smoothed() / 1e9, 2) << " |\n"
     << "| nu | " << f(L.nu, 3) << " | " << f(T3.nu_axial, 3) << " | " << f(T3.nu_radial, 3) << " | "
     << f(r.t2_axial.nu(), 3) << " | " << f(r.t2_radial.nu(), 3) << " | " << f(a.nu(), 3) << " | "
     << f(b.nu(), 3) << " |\n"
@@ -546,7 +554,8 @@ std::string document(const parameters& p, const results& r, const std::string& c
     << "(The tension tests have no loading control of the UCS kind: their values stand in the "
        "axial columns.)\n\n";
   d << "The calibrated model under radial control: UCS " << pct(b.res.ucs, a.res.ucs, 1)
-    << " and E " << pct(b.E(), a.E(), 1)
+    << " and E " << pct(b.E(), a.E(), 1) << " (on the averaged curves "
+    << pct(b.E_smoothed(), a.E_smoothed(), 1) << ")"
     << " against axial control (paper: " << pct(T3.ucs_radial, T3.ucs_axial, 1) << " and "
     << pct(T3.E_radial, T3.E_axial, 1)
     << "); uniaxial tension / Brazilian = " << f(r.c1_tension / r.c1_brazilian, 2)
