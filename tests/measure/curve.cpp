@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -153,6 +154,18 @@ TEST_CASE("smoothed secant moduli: a ringing whose period is the window averages
     changed +=
         (same[i].axial_stress != c[i].axial_stress) + (none[i].axial_stress != c[i].axial_stress);
   CHECK(changed == 0);
+  // A negative or infinite window is refused by name, with the range.
+  for (double bad :
+       {-1e-6, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    try {
+      (void)rockdem::measure::moving_average(c, bad);
+      FAIL("no error for window " << bad);
+    } catch (const rockdem::parameter_error& e) {
+      const std::string m = e.what();
+      CHECK(m.find("smoothing_window") != std::string::npos);
+      CHECK(m.find("[0, inf)") != std::string::npos);
+    }
+  }
   // The half-width shrinks at the ends to stay centred: point 0 as it was, point 1 the mean of
   // points 0-2, point 7 the mean of points 2-12.
   const auto avg = rockdem::measure::moving_average(c, P);

@@ -102,10 +102,12 @@ inline elastic_constants secant_moduli(const std::vector<curve_point>& c,
 /// over the points within `window` / 2 seconds on either side, the half-width shrunk at the two
 /// ends so that it stays centred (a straight stretch of the curve is kept exactly). The curve is
 /// taken as recorded at a fixed number of steps (lab::rig); the half-width in points is
-/// floor(window / 2 / (mean spacing)). window <= 0 (or under two spacings) returns the curve.
+/// floor(window / 2 / (mean spacing)). A window of 0 (or under two spacings) returns the curve;
+/// a negative or infinite one is refused (parameter_error).
 inline std::vector<curve_point> moving_average(const std::vector<curve_point>& c, double window) {
+  require_non_negative("smoothing_window", window);
   const std::size_t n = c.size();
-  if (n < 3 || !(window > 0)) return c;
+  if (n < 3 || window == 0) return c;
   const double spacing = (c.back().time - c.front().time) / static_cast<double>(n - 1);
   if (!(spacing > 0)) throw parameter_error("moving_average: the curve's time does not advance");
   const auto h = static_cast<std::size_t>(std::floor(0.5 * window / spacing));
