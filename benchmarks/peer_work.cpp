@@ -65,6 +65,7 @@ struct parameters {
   std::int64_t steps = 6000;  // the README's "about 6000 steps" (LAMMPS' count)
   std::string final_file;     // empty: not written
   std::string order = "rows";
+  std::string lanes = "auto";
 };
 
 io::options make_options(parameters& p) {
@@ -80,7 +81,11 @@ io::options make_options(parameters& p) {
       .choice("order", p.order, {"rows", "hilbert", "file"},
               "particle numbering for the run: 'rows' (rows two diameters high along the "
               "shorter side, specimen::row_order), 'hilbert' (specimen::spatial_order) or 'file' "
-              "(the ids of packing_2d.txt, in random order)");
+              "(the ids of packing_2d.txt, in random order)")
+      .choice("lanes", p.lanes, {"auto", "build"},
+              "the bond loop's SIMD groups: 'auto' (4 bonds on AVX2 where the processor has it, "
+              "settings::wide_lanes) or 'build' (the build's own, 2 without -mavx); the same "
+              "results");
   return o;
 }
 
@@ -205,6 +210,7 @@ int run(const parameters& p) {
   const lab::paper_parameters paper;  // Table 2, Case 1
   settings cfg = paper.make_settings();
   cfg.threads = static_cast<unsigned>(p.threads);
+  cfg.wide_lanes = p.lanes == "auto";
   boundary::platen bottom = paper.make_platen(), top = paper.make_platen();
   bottom.point = vec2(0.0, 0.0);
   bottom.normal = vec2(0.0, 1.0);
@@ -230,8 +236,10 @@ int run(const parameters& p) {
     const auto plan = parallel::plan_chunks(n, sim.chunk);
     std::size_t far = 0;
     for (const auto& bd : sim.st.bonds) far += bd.b >= plan.limit(bd.a / plan.size);
-    std::fprintf(stderr, "chunk plan: %zu chunks of %zu disks; %zu of %zu bonds run serially\n",
-                 plan.count, plan.size, far, bonds0);
+    std::fprintf(stderr,
+                 "chunk plan: %zu chunks of %zu disks; %zu of %zu bonds run serially; bond loop "
+                 "%zu lanes\n",
+                 plan.count, plan.size, far, bonds0, bond_loop_lanes(sim.config));
   }
 
   const std::uint64_t rebuilds0 = sim.st.rebuilds;

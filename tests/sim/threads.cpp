@@ -19,18 +19,19 @@ using namespace rockdem_test;
 using M = rockdem::paper_model;
 
 // The paper's bond law without its lane functions: the step then takes every bond one at a time
-// (sim/step.hpp, detail::lane_law), through the law's scalar update.
+// (sim/bond_loop.inl, lane_law), through the law's scalar update.
 struct one_at_a_time_beam : rockdem::bond::timoshenko_beam {
   template <class T>
   void springs(const T&, const T&, const T&, T&, T&, const T&, const T&, const T&, double,
                T&) const = delete;
 };
 using Scalar = rockdem::model<one_at_a_time_beam>;
-static_assert(rockdem::detail::lane_law<M::bond_law>);
-static_assert(!rockdem::detail::lane_law<Scalar::bond_law>);
+static_assert(rockdem::detail::generic::lane_law<M::bond_law>);
+static_assert(!rockdem::detail::generic::lane_law<Scalar::bond_law>);
 
 template <class Model = M>
-rockdem::simulation<Model> compressed_specimen(unsigned threads, bool rows = false) {
+rockdem::simulation<Model> compressed_specimen(unsigned threads, bool rows = false,
+                                               bool wide_lanes = true) {
   const double w = 0.025, h = 0.05;
   auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
                                     rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
@@ -52,6 +53,7 @@ rockdem::simulation<Model> compressed_specimen(unsigned threads, bool rows = fal
   law.bond.shear_strength = 8e6;
   rockdem::settings cfg;
   cfg.threads = threads;
+  cfg.wide_lanes = wide_lanes;
   return rockdem::make_simulation<Model>(in, {bottom, top}, law, cfg);
 }
 
@@ -132,9 +134,10 @@ TEST_CASE("the one-pass schedule of several threads gives the one-thread run") {
 }
 
 TEST_CASE("the SIMD bond groups give the same run as one bond at a time") {
-  // Groups of 2 bonds (4 with AVX) against the scalar loop, through breakage: the lanes do the
-  // scalar path's operations in the same order, so the runs agree bit for bit unless the
-  // compiler contracts multiply-adds (FMA), which it may do differently in the two paths.
+  // Groups of 2 bonds (4 with AVX or on AVX2, bond_loop.inl) against the scalar loop, through
+  // breakage: the lanes do the scalar path's operations in the same order, so the runs agree bit
+  // for bit unless the compiler contracts multiply-adds (FMA), which it may do differently in the
+  // two paths.
   auto grouped = compressed_specimen<M>(2);
   auto single = compressed_specimen<Scalar>(2);
   for (int block = 0; block < 4; ++block) {
@@ -162,6 +165,34 @@ TEST_CASE("the SIMD bond groups give the same run as one bond at a time") {
 #endif
   }
   CHECK(grouped.st.broken > 50);
+}
+
+TEST_CASE("the bond loop on AVX2 gives the same run as on the build's own lanes") {
+  // settings::wide_lanes picks, where the processor has AVX2, the bond loop compiled for it
+  // (4 bonds a group, sim/bond_loop.inl) over the build's own (2 without -mavx). Neither
+  // contracts multiply-adds, so the runs must agree bit for bit, through breakage, with 1 and 2
+  // threads.
+  for (unsigned threads : {1u, 2u}) {
+    auto wide = compressed_specimen<M>(threads, true, true);
+    auto own = compressed_specimen<M>(threads, true, false);
+    MESSAGE(threads << " thread(s): bond loop lanes " << rockdem::bond_loop_lanes(wide.config)
+                    << " against " << rockdem::bond_loop_lanes(own.config));
+    CHECK(rockdem::bond_loop_lanes(own.config) == rockdem::detail::generic::bond_lanes);
+#if defined(ROCKDEM_AVX2_BOND_LOOP)
+    if (__builtin_cpu_supports("avx2")) CHECK(rockdem::bond_loop_lanes(wide.config) == 4);
+#endif
+    for (int block = 0; block < 4; ++block) {
+      rockdem::run(wide, 150);
+      rockdem::run(own, 150);
+      REQUIRE(state_is_finite(wide));
+      CHECK(wide.st.particles == own.st.particles);
+      CHECK(wide.st.log.cracks == own.st.log.cracks);
+      CHECK(same_bond_history(wide, own));
+      for (std::size_t k = 0; k < wide.st.walls.size(); ++k)
+        CHECK(wide.st.walls[k].force == own.st.walls[k].force);
+    }
+    CHECK(wide.st.broken > 50);
+  }
 }
 
 TEST_CASE("threads outside [1, 256] are refused by name") {

@@ -7,6 +7,7 @@
 #include "rockdem/core/error.hpp"
 
 #include <cstddef>
+#include <cstring>
 #include <optional>
 
 namespace rockdem::bond {
@@ -87,20 +88,28 @@ struct timoshenko_beam {
   /// @brief Eq 10 from kn alone: with q = D / L = kn / E (eq 9) and phi = c q^2,
   /// c = E / (G kappa) = 2 (1 + nu) / kappa (eq 10, 12), ks = E q^3 / (1 + phi)
   /// = kappa kn^3 / (kappa E^2 + 2 (1 + nu) kn^2): one division, no stored ks.
-  double shear_stiffness(const state_type& s) const { return shear_stiffness_of(double{s.kn}); }
-  static double rotational_stiffness(const state_type& s) {
-    return rotational_stiffness_of(double{s.kn}, double{s.diameter});
+  double shear_stiffness(const state_type& s) const {
+    double ks;
+    shear_stiffness_of(double{s.kn}, ks);
+    return ks;
   }
-  /// @brief Eq 10 as above on a number or on a vector of numbers (one per bond).
+  static double rotational_stiffness(const state_type& s) {
+    double kr;
+    rotational_stiffness_of(double{s.kn}, double{s.diameter}, kr);
+    return kr;
+  }
+  /// @brief Eq 10 as above on a number or on a vector of numbers (one per bond). The lane
+  /// functions take and give vectors by reference only: the bond loop is also compiled for AVX2
+  /// (sim/bond_loop.inl), and a vector passed by value would change the ABI between the two.
   template <class T>
-  T shear_stiffness_of(T kn) const {
+  void shear_stiffness_of(const T& kn, T& ks) const {
     const double E = youngs_modulus, kappa = shear_correction;
-    return kappa * kn * kn * kn / (kappa * E * E + 2.0 * (1.0 + poissons_ratio) * kn * kn);
+    ks = kappa * kn * kn * kn / (kappa * E * E + 2.0 * (1.0 + poissons_ratio) * kn * kn);
   }
   /// @brief Eq 11: E I / L = (E D / L) D^2 / 12.
   template <class T>
-  static T rotational_stiffness_of(T kn, T D) {
-    return kn * D * D * (1.0 / 12.0);
+  static void rotational_stiffness_of(const T& kn, const T& D, T& kr) {
+    kr = kn * D * D * (1.0 / 12.0);
   }
 
   /// @brief The bond's numbers that one step reads (the constants widened to double), for T a
@@ -110,16 +119,21 @@ struct timoshenko_beam {
     T kn, diameter, d0, fs, m;
   };
   template <class T, std::size_t W>
-  static lanes<T> gather(const state_type* const (&s)[W]) {
-    lanes<T> l;
+  static void gather(const state_type* const (&s)[W], lanes<T>& l) {
+    static_assert(sizeof(T) == W * sizeof(double));
+    double kn[W], D[W], d0[W], fs[W], m[W];  // whole vectors below, not lane by lane
     for (std::size_t i = 0; i < W; ++i) {
-      l.kn[i] = s[i]->kn;
-      l.diameter[i] = s[i]->diameter;
-      l.d0[i] = s[i]->d0;
-      l.fs[i] = s[i]->fs;
-      l.m[i] = s[i]->m;
+      kn[i] = s[i]->kn;
+      D[i] = s[i]->diameter;
+      d0[i] = s[i]->d0;
+      fs[i] = s[i]->fs;
+      m[i] = s[i]->m;
     }
-    return l;
+    std::memcpy(&l.kn, kn, sizeof kn);
+    std::memcpy(&l.diameter, D, sizeof D);
+    std::memcpy(&l.d0, d0, sizeof d0);
+    std::memcpy(&l.fs, fs, sizeof fs);
+    std::memcpy(&l.m, m, sizeof m);
   }
   template <class T, std::size_t W>
   static void store(state_type* const (&s)[W], const T& fs, const T& m) {
@@ -134,8 +148,11 @@ struct timoshenko_beam {
   template <class T>
   void springs(const T& kn, const T& D, const T& d0, T& fs, T& m, const T& d, const T& vs,
                const T& dw, double dt, T& fn) const {
-    fs = fs - shear_stiffness_of(kn) * vs * dt;
-    m = m - rotational_stiffness_of(kn, D) * dw * dt;
+    T ks, kr;
+    shear_stiffness_of(kn, ks);
+    rotational_stiffness_of(kn, D, kr);
+    fs = fs - ks * vs * dt;
+    m = m - kr * dw * dt;
     fn = -kn * (d - d0);
   }
   /// @brief Section 2.2's criteria 1-2 as forces (sigma_c D, tau_c D), on numbers or lanes:
@@ -144,6 +161,16 @@ struct timoshenko_beam {
   auto breaks(const T& D, const T& fn, const T& fs) const {
     const T tau = shear_strength * D;
     return (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
+  }
+  /// @brief Whether any of W lanes breaks (the SIMD bond loop's test; a bool, so that no vector
+  /// is returned by value across the instruction sets the loop is compiled for).
+  template <class T, std::size_t W>
+  bool breaks_any(const T& D, const T& fn, const T& fs) const {
+    const T tau = shear_strength * D;  // breaks' criteria, written out: no vector returned
+    const auto broke = (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
+    bool any = false;
+    for (std::size_t i = 0; i < W; ++i) any |= broke[i] != 0;
+    return any;
   }
 
   /// @brief One step of eq 1-3: the normal force from the total stretch, the shear force and the

@@ -12,9 +12,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 namespace rockdem {
 
@@ -171,12 +175,11 @@ struct bond_terms {
 /// Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
 /// g_s = (-t, -h | t, -h), g_theta = (0, -1 | 0, 1).
 template <bool Viscous, bool Implicit, class T>
-[[gnu::always_inline]] inline bond_terms<T> bond_loads(const T& nx, const T& ny, const T& h,
-                                                       const T& na, const T& nb, const T& ta,
-                                                       const T& tb, const T& wa, const T& wb,
-                                                       const T& fn, const T& fs, const T& m,
-                                                       const T& cn, const T& cs) {
-  bond_terms<T> o{};
+[[gnu::always_inline]] inline void bond_loads(const T& nx, const T& ny, const T& h, const T& na,
+                                              const T& nb, const T& ta, const T& tb, const T& wa,
+                                              const T& wb, const T& fn, const T& fs, const T& m,
+                                              const T& cn, const T& cs, bond_terms<T>& o) {
+  o = bond_terms<T>{};
   T Fa_n = -fn, Fa_t = -fs, Fb_n = fn, Fb_t = fs;
   o.ta = -h * fs - m;
   o.tb = -h * fs + m;
@@ -206,7 +209,6 @@ template <bool Viscous, bool Implicit, class T>
   o.fay = Fa_n * ny + Fa_t * nx;
   o.fbx = Fb_n * nx - Fb_t * ny;
   o.fby = Fb_n * ny + Fb_t * nx;
-  return o;
 }
 
 /// @brief Add lane i of a bond's terms to its particles a and b. The block is rounded to float
@@ -245,141 +247,51 @@ template <bool Rot, bool Implicit, class T>
   }
 }
 
-#if defined(__GNUC__)
-/// @brief Bonds per SIMD group: vectors of doubles with GCC/Clang's vector extension, 4 lanes
-/// where AVX is enabled (-march), else 2 (SSE2, every x86-64). Every lane follows the scalar
-/// path's operations in the same order, so the results are the same bits either way (but for
-/// fused multiply-adds, where the compiler contracts the two paths differently).
+}  // namespace detail
+
+}  // namespace rockdem
+
+// The bond loop for the build's own target, and where GCC builds for x86-64 without AVX, once
+// more for AVX2, picked at run time (bond_loop.inl).
 #if defined(__AVX__)
-inline constexpr std::size_t bond_lanes = 4;
+#define ROCKDEM_BOND_LANES 4
 #else
-inline constexpr std::size_t bond_lanes = 2;
+#define ROCKDEM_BOND_LANES 2
 #endif
-using bond_vec = double __attribute__((vector_size(bond_lanes * sizeof(double))));
+#define ROCKDEM_BOND_NS generic
+#include "rockdem/sim/bond_loop.inl"
 
-/// @brief A law whose step the SIMD group can run: eq 1-3 and the criteria on lanes.
-template <class Law>
-concept lane_law = requires(const Law& law, bond_vec v) {
-  Law::template gather<bond_vec, bond_lanes>;
-  law.template springs<bond_vec>(v, v, v, v, v, v, v, v, 0.0, v);
-  law.template breaks<bond_vec>(v, v, v);
-};
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX__)
+/// Defined where the step can run the bond loop on AVX2 (4 lanes) when the processor has it.
+#define ROCKDEM_AVX2_BOND_LOOP 1
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define ROCKDEM_BOND_LANES 4
+#define ROCKDEM_BOND_NS avx2
+#include "rockdem/sim/bond_loop.inl"
+#pragma GCC pop_options
+#endif
 
-/// @brief The W = bond_lanes bonds g[0..W) at once. Returns false, having changed nothing, when
-/// one of them is deferred (b >= limit) or breaks: the caller then takes them one at a time.
-/// The loads are added bond by bond in list order, as the scalar loop adds them.
-template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
-[[gnu::always_inline]] inline bool bond_group(const Law& law, Rec* __restrict g,
-                                              const std::size_t limit, const vec2* __restrict x,
-                                              const vec2* __restrict v, const double* __restrict om,
-                                              vec2* __restrict f, double* __restrict tq,
-                                              damping_block* __restrict blk, const double dt) {
-  constexpr std::size_t W = bond_lanes;
-  using T = bond_vec;
-  index_t a[W], b[W];
-  for (std::size_t i = 0; i < W; ++i) {
-    a[i] = g[i].a;
-    b[i] = g[i].b;
-  }
-  bool outside = false;
-  for (std::size_t i = 0; i < W; ++i) outside |= b[i] >= limit;
-  if (outside) [[unlikely]]
-    return false;
-  T xax, xay, xbx, xby, vax, vay, vbx, vby, wa{}, wb{};
-  for (std::size_t i = 0; i < W; ++i) {
-    xax[i] = x[a[i]].x(), xay[i] = x[a[i]].y(), xbx[i] = x[b[i]].x(), xby[i] = x[b[i]].y();
-    vax[i] = v[a[i]].x(), vay[i] = v[a[i]].y(), vbx[i] = v[b[i]].x(), vby[i] = v[b[i]].y();
-    if constexpr (Rot) wa[i] = om[a[i]], wb[i] = om[b[i]];
-  }
-  const T dx = xbx - xax, dy = xby - xay;
-  const T d2 = dx * dx + dy * dy;
-  const T d = lane_sqrt(d2);
-  const T inv_d = 1.0 / d;
-  const T nx = dx * inv_d, ny = dy * inv_d;
-  const T h = 0.5 * d;
-  const T na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
-  const T ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
-  const T vs = tb - ta - h * (wa + wb), dw = wb - wa;
-  typename Law::state_type* s[W];
-  for (std::size_t i = 0; i < W; ++i) s[i] = &g[i].s;
-  auto l = Law::template gather<T, W>(s);
-  T fn;
-  law.template springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, d, vs, dw, dt, fn);
-  const auto broke = law.template breaks<T>(l.diameter, fn, l.fs);
-  bool any = false;
-  for (std::size_t i = 0; i < W; ++i) any |= broke[i] != 0;
-  if (any) [[unlikely]]
-    return false;
-  Law::template store<T, W>(s, l.fs, l.m);
-  T cn{}, cs{};
-  if constexpr (Viscous)
-    for (std::size_t i = 0; i < W; ++i) cn[i] = g[i].c.cn, cs[i] = g[i].c.cs;
-  const bond_terms<T> o =
-      bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fn, l.fs, l.m, cn, cs);
-  for (std::size_t i = 0; i < W; ++i)
-    scatter_bond<Rot, Implicit>(o, static_cast<int>(i), a[i], b[i], f, tq, blk);
-  return true;
+namespace rockdem {
+
+namespace detail {
+
+#if defined(ROCKDEM_AVX2_BOND_LOOP)
+/// @brief Whether this processor (and its operating system) runs AVX2; asked once.
+inline bool processor_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
 }
 #endif
 
-/// @brief The hot loop of the bond pass over bonds [q, last): eq 1-3, the loads and dashpots
-/// (eq 6-8) of every intact bond, in SIMD groups (bond_group) where the law allows. It returns
-/// at the first bond that is deferred (b >= limit) or that breaks (whose springs are updated,
-/// its loads not added, its event filled), or at `last`. A free function with
-/// restrict-qualified parameters and the law by value, so that the compiler keeps the law's
-/// constants and the bond's kinematics in registers across the stores.
-template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
-[[gnu::hot]] std::size_t bond_loop(const Law law, Rec* __restrict bonds, std::size_t q,
-                                   const std::size_t last, const std::size_t limit,
-                                   const vec2* __restrict x, const vec2* __restrict v,
-                                   const double* __restrict om, vec2* __restrict f,
-                                   double* __restrict tq, damping_block* __restrict blk,
-                                   const double dt, bond_event* __restrict ev) {
-  while (q < last) {
-#if defined(__GNUC__)
-    if constexpr (lane_law<Law>) {
-      if (q + bond_lanes <= last &&
-          bond_group<Rot, Viscous, Implicit>(law, bonds + q, limit, x, v, om, f, tq, blk, dt)) {
-        q += bond_lanes;
-        continue;
-      }
-    }
+/// @brief Whether the step runs the bond loop of namespace avx2 (bond_loop.inl).
+inline bool use_avx2_bond_loop(const settings& config) {
+#if defined(ROCKDEM_AVX2_BOND_LOOP)
+  return config.wide_lanes && processor_has_avx2();
+#else
+  (void)config;
+  return false;
 #endif
-    // One bond. Plain scalars: Eigen's 2-vectors cost shuffles here. The pair order a < b and
-    // the chunk's bond range (a in [lo, hi)) are invariants of the caller, so only b is checked.
-    auto& bd = bonds[q];
-    const index_t a = bd.a, b = bd.b;
-    if (b >= limit) [[unlikely]]
-      return q;
-    const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
-    const double d = std::sqrt(dx * dx + dy * dy);
-    const double inv_d = 1.0 / d;
-    const double nx = dx * inv_d, ny = dy * inv_d;  // n; t = perp(n) = (-ny, nx)
-    const double vax = v[a].x(), vay = v[a].y(), vbx = v[b].x(), vby = v[b].y();
-    const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
-    double wa = 0, wb = 0;
-    if constexpr (Rot) wa = om[a], wb = om[b];
-    const double na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
-    const double ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
-    const bond::kinematics k{vec2(nx, ny), d, nb - na, tb - ta - h * (wa + wb), wb - wa};
-    const bond::force fr = law.update(bd.s, k, dt);
-    bool broke;
-    if constexpr (requires { law.fails(bd.s, fr); })
-      broke = law.fails(bd.s, fr);  // the cheap test; the crack is built only when it breaks
-    else
-      broke = law.check_failure(bd.s, fr).has_value();
-    if (broke) [[unlikely]] {
-      *ev = {d, nx, ny, fr};
-      return q;
-    }
-    double cn = 0, cs = 0;
-    if constexpr (Viscous) cn = bd.c.cn, cs = bd.c.cs;
-    const bond_terms<double> o = bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb,
-                                                               fr.fn, fr.fs, fr.m, cn, cs);
-    scatter_bond<Rot, Implicit>(o, 0, a, b, f, tq, blk);
-    ++q;
-  }
-  return last;
 }
 
 /// @brief The bond kernel on bonds [first, last): eq 1-3 for every intact bond, breakage
@@ -411,10 +323,18 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
     (void)lo;
     (void)hi;
     bond_event ev;
+    [[maybe_unused]] const bool wide = use_avx2_bond_loop(sim.config);
     for (std::size_t q = first; q < last; ++q) {
-      q = bond_loop<rot, M::damper::viscous, M::implicit_damping>(
-          law, st.bonds.data(), q, last, limit, p.x.data(), p.v.data(), om, w.load.f.data(), tq,
-          blk, dt, &ev);
+#if defined(ROCKDEM_AVX2_BOND_LOOP)
+      if (wide)
+        q = avx2::bond_loop<rot, M::damper::viscous, M::implicit_damping>(
+            law, st.bonds.data(), q, last, limit, p.x.data(), p.v.data(), om, w.load.f.data(), tq,
+            blk, dt, &ev);
+      else
+#endif
+        q = generic::bond_loop<rot, M::damper::viscous, M::implicit_damping>(
+            law, st.bonds.data(), q, last, limit, p.x.data(), p.v.data(), om, w.load.f.data(), tq,
+            blk, dt, &ev);
       if (q == last) break;
       auto& bd = st.bonds[q];
       if (bd.b >= limit) {
@@ -434,6 +354,18 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
 }
 
 }  // namespace detail
+
+/// @brief Bonds per SIMD group of the step's bond loop with these settings on this processor:
+/// 4 on AVX2 (settings::wide_lanes) or where the build enables AVX, else 2; 1 without GCC's
+/// vector extension. The results do not depend on it.
+inline std::size_t bond_loop_lanes(const settings& config) {
+#if defined(__GNUC__)
+  return detail::use_avx2_bond_loop(config) ? 4 : detail::generic::bond_lanes;
+#else
+  (void)config;
+  return 1;
+#endif
+}
 
 /// @brief Remove the bonds marked broken (a == b) keeping the order of the others; their pairs
 /// become contact candidates at once (they touch), with fresh history.

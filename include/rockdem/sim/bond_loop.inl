@@ -1,0 +1,221 @@
+// The hot loop of the bond pass, compiled once per instruction set. No include guard: sim/step.hpp
+// includes this file once for the build's own target (namespace `generic`) and, with GCC on
+// x86-64 where the build has not enabled AVX itself, once more inside `#pragma GCC target("avx2")`
+// (namespace `avx2`), which the step picks at run time where the processor has AVX2
+// (sim/simulation.hpp, settings::wide_lanes). Before each inclusion: ROCKDEM_BOND_NS, the
+// namespace, and ROCKDEM_BOND_LANES, the bonds per SIMD group (2 or 4); both are undefined at
+// the end. Neither target contracts a multiply and an add (AVX2 without FMA), and every lane
+// does the scalar path's operations in the same order, so both give the same bits.
+
+namespace rockdem::detail::ROCKDEM_BOND_NS {
+
+#if defined(__GNUC__)
+/// @brief Bonds per SIMD group: vectors of doubles with GCC/Clang's vector extension.
+inline constexpr std::size_t bond_lanes = ROCKDEM_BOND_LANES;
+using bond_vec = double __attribute__((vector_size(bond_lanes * sizeof(double))));
+/// @brief The same lanes as floats (the damping blocks' entries).
+using bond_fvec = float __attribute__((vector_size(bond_lanes * sizeof(float))));
+
+/// @brief Lane-wise square root: one sqrtpd (IEEE square roots are correctly rounded, so the
+/// bits are std::sqrt's lane by lane).
+[[gnu::always_inline]] inline bond_vec sqrt_lanes(const bond_vec& v) {
+#if ROCKDEM_BOND_LANES == 4
+  return bond_vec(_mm256_sqrt_pd(__m256d(v)));
+#else
+  return lane_sqrt(v);
+#endif
+}
+
+/// @brief A law whose step the SIMD group can run: eq 1-3 and the criteria on lanes.
+template <class Law>
+concept lane_law = requires(const Law& law, bond_vec v) {
+  Law::template gather<bond_vec, bond_lanes>;
+  law.template springs<bond_vec>(v, v, v, v, v, v, v, v, 0.0, v);
+  { law.template breaks_any<bond_vec, bond_lanes>(v, v, v) } -> std::same_as<bool>;
+};
+
+/// @brief Add the W bonds' terms to their particles in list order, one load at a time: a force
+/// as a pair of doubles, a damping block as four floats and two (b's with xw and yw negated,
+/// which is exact). Every entry gets the same additions in the same order as from
+/// detail::scatter_bond, so the same bits, in about half the instructions.
+template <bool Rot, bool Implicit, std::size_t... I>
+[[gnu::always_inline]] inline void scatter_group(const bond_terms<bond_vec>& o,
+                                                 const index_t (&a)[sizeof...(I)],
+                                                 const index_t (&b)[sizeof...(I)],
+                                                 vec2* __restrict f, double* __restrict tq,
+                                                 damping_block* __restrict blk,
+                                                 std::index_sequence<I...>) {
+  using d2 = double __attribute__((vector_size(2 * sizeof(double))));
+  using f4 = float __attribute__((vector_size(4 * sizeof(float))));
+  using f2 = float __attribute__((vector_size(2 * sizeof(float))));
+  [[maybe_unused]] bond_fvec bxx{}, bxy{}, byy{}, bxw{}, byw{}, bww{};
+  if constexpr (Implicit) {
+    bxx = __builtin_convertvector(o.bxx, bond_fvec);
+    bxy = __builtin_convertvector(o.bxy, bond_fvec);
+    byy = __builtin_convertvector(o.byy, bond_fvec);
+    if constexpr (Rot) {
+      bxw = __builtin_convertvector(o.bxw, bond_fvec);
+      byw = __builtin_convertvector(o.byw, bond_fvec);
+      bww = __builtin_convertvector(o.bww, bond_fvec);
+    }
+  }
+  auto one = [&](auto lane) {
+    constexpr std::size_t i = decltype(lane)::value;
+    const index_t ai = a[i], bi = b[i];
+    if constexpr (Implicit) {
+      static_assert(offsetof(damping_block, yw) == 4 * sizeof(float));
+      const f4 head = {bxx[i], bxy[i], byy[i], bxw[i]};
+      f4 h;
+      std::memcpy(&h, &blk[ai].xx, sizeof h);
+      h += head;
+      std::memcpy(&blk[ai].xx, &h, sizeof h);
+      std::memcpy(&h, &blk[bi].xx, sizeof h);
+      h += head * f4{1.0f, 1.0f, 1.0f, -1.0f};
+      std::memcpy(&blk[bi].xx, &h, sizeof h);
+      if constexpr (Rot) {
+        const f2 tail = {byw[i], bww[i]};
+        f2 t;
+        std::memcpy(&t, &blk[ai].yw, sizeof t);
+        t += tail;
+        std::memcpy(&blk[ai].yw, &t, sizeof t);
+        std::memcpy(&t, &blk[bi].yw, sizeof t);
+        t += tail * f2{-1.0f, 1.0f};
+        std::memcpy(&blk[bi].yw, &t, sizeof t);
+      }
+    }
+    // b's force is -a's to the bit (bond_loads: Fb = -Fa term by term, and IEEE rounding is
+    // symmetric), so f[b] - p adds exactly what scatter_bond adds.
+    const d2 p = {o.fax[i], o.fay[i]};
+    d2 s;
+    std::memcpy(&s, f[ai].data(), sizeof s);
+    s += p;
+    std::memcpy(f[ai].data(), &s, sizeof s);
+    std::memcpy(&s, f[bi].data(), sizeof s);
+    s -= p;
+    std::memcpy(f[bi].data(), &s, sizeof s);
+    if constexpr (Rot) {
+      tq[ai] += o.ta[i];
+      tq[bi] += o.tb[i];
+    }
+  };
+  (one(std::integral_constant<std::size_t, I>{}), ...);
+}
+
+/// @brief The W = bond_lanes bonds g[0..W) at once. Returns false, having changed nothing, when
+/// one of them is deferred (b >= limit) or breaks: the caller then takes them one at a time.
+/// The loads are added bond by bond in list order, as the scalar loop adds them.
+template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
+[[gnu::always_inline]] inline bool bond_group(const Law& law, Rec* __restrict g,
+                                              const std::size_t limit, const vec2* __restrict x,
+                                              const vec2* __restrict v, const double* __restrict om,
+                                              vec2* __restrict f, double* __restrict tq,
+                                              damping_block* __restrict blk, const double dt) {
+  constexpr std::size_t W = bond_lanes;
+  using T = bond_vec;
+  index_t a[W], b[W];
+  for (std::size_t i = 0; i < W; ++i) {
+    a[i] = g[i].a;
+    b[i] = g[i].b;
+  }
+  bool outside = false;
+  for (std::size_t i = 0; i < W; ++i) outside |= b[i] >= limit;
+  if (outside) [[unlikely]]
+    return false;
+  T xax, xay, xbx, xby, vax, vay, vbx, vby, wa{}, wb{};
+  for (std::size_t i = 0; i < W; ++i) {
+    xax[i] = x[a[i]].x(), xay[i] = x[a[i]].y(), xbx[i] = x[b[i]].x(), xby[i] = x[b[i]].y();
+    vax[i] = v[a[i]].x(), vay[i] = v[a[i]].y(), vbx[i] = v[b[i]].x(), vby[i] = v[b[i]].y();
+    if constexpr (Rot) wa[i] = om[a[i]], wb[i] = om[b[i]];
+  }
+  const T dx = xbx - xax, dy = xby - xay;
+  const T d2 = dx * dx + dy * dy;
+  const T d = sqrt_lanes(d2);
+  const T inv_d = 1.0 / d;
+  const T nx = dx * inv_d, ny = dy * inv_d;
+  const T h = 0.5 * d;
+  const T na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
+  const T ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
+  const T vs = tb - ta - h * (wa + wb), dw = wb - wa;
+  typename Law::state_type* s[W];
+  for (std::size_t i = 0; i < W; ++i) s[i] = &g[i].s;
+  typename Law::template lanes<T> l;
+  Law::template gather<T, W>(s, l);
+  T fn;
+  law.template springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, d, vs, dw, dt, fn);
+  if (law.template breaks_any<T, W>(l.diameter, fn, l.fs)) [[unlikely]]
+    return false;
+  Law::template store<T, W>(s, l.fs, l.m);
+  T cn{}, cs{};
+  if constexpr (Viscous)
+    for (std::size_t i = 0; i < W; ++i) cn[i] = g[i].c.cn, cs[i] = g[i].c.cs;
+  bond_terms<T> o;
+  bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fn, l.fs, l.m, cn, cs, o);
+  scatter_group<Rot, Implicit>(o, a, b, f, tq, blk, std::make_index_sequence<W>{});
+  return true;
+}
+#endif
+
+/// @brief The hot loop of the bond pass over bonds [q, last): eq 1-3, the loads and dashpots
+/// (eq 6-8) of every intact bond, in SIMD groups (bond_group) where the law allows. It returns
+/// at the first bond that is deferred (b >= limit) or that breaks (whose springs are updated,
+/// its loads not added, its event filled), or at `last`. A free function with
+/// restrict-qualified parameters and the law by value, so that the compiler keeps the law's
+/// constants and the bond's kinematics in registers across the stores.
+template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
+[[gnu::hot]] std::size_t bond_loop(const Law law, Rec* __restrict bonds, std::size_t q,
+                                   const std::size_t last, const std::size_t limit,
+                                   const vec2* __restrict x, const vec2* __restrict v,
+                                   const double* __restrict om, vec2* __restrict f,
+                                   double* __restrict tq, damping_block* __restrict blk,
+                                   const double dt, bond_event* __restrict ev) {
+  while (q < last) {
+#if defined(__GNUC__)
+    if constexpr (lane_law<Law>) {
+      if (q + bond_lanes <= last &&
+          bond_group<Rot, Viscous, Implicit>(law, bonds + q, limit, x, v, om, f, tq, blk, dt)) {
+        q += bond_lanes;
+        continue;
+      }
+    }
+#endif
+    // One bond. Plain scalars: Eigen's 2-vectors cost shuffles here. The pair order a < b and
+    // the chunk's bond range (a in [lo, hi)) are invariants of the caller, so only b is checked.
+    auto& bd = bonds[q];
+    const index_t a = bd.a, b = bd.b;
+    if (b >= limit) [[unlikely]]
+      return q;
+    const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
+    const double d = std::sqrt(dx * dx + dy * dy);
+    const double inv_d = 1.0 / d;
+    const double nx = dx * inv_d, ny = dy * inv_d;  // n; t = perp(n) = (-ny, nx)
+    const double vax = v[a].x(), vay = v[a].y(), vbx = v[b].x(), vby = v[b].y();
+    const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
+    double wa = 0, wb = 0;
+    if constexpr (Rot) wa = om[a], wb = om[b];
+    const double na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
+    const double ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
+    const bond::kinematics k{vec2(nx, ny), d, nb - na, tb - ta - h * (wa + wb), wb - wa};
+    const bond::force fr = law.update(bd.s, k, dt);
+    bool broke;
+    if constexpr (requires { law.fails(bd.s, fr); })
+      broke = law.fails(bd.s, fr);  // the cheap test; the crack is built only when it breaks
+    else
+      broke = law.check_failure(bd.s, fr).has_value();
+    if (broke) [[unlikely]] {
+      *ev = {d, nx, ny, fr};
+      return q;
+    }
+    double cn = 0, cs = 0;
+    if constexpr (Viscous) cn = bd.c.cn, cs = bd.c.cs;
+    bond_terms<double> o;
+    bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fr.fn, fr.fs, fr.m, cn, cs, o);
+    scatter_bond<Rot, Implicit>(o, 0, a, b, f, tq, blk);
+    ++q;
+  }
+  return last;
+}
+
+}  // namespace rockdem::detail::ROCKDEM_BOND_NS
+
+#undef ROCKDEM_BOND_NS
+#undef ROCKDEM_BOND_LANES
