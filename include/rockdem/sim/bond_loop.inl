@@ -26,6 +26,34 @@ using bond_fvec = float __attribute__((vector_size(bond_lanes * sizeof(float))))
 #endif
 }
 
+/// @brief The x and y of the pairs p[idx[i]] (particles' positions or velocities) as two vectors
+/// of lanes: each pair loaded whole and the lanes sorted out by shuffles (4 lanes: two pairs a
+/// 256-bit register, then unpack), instead of one insert per number.
+[[gnu::always_inline]] inline void gather_pairs(const vec2* __restrict p,
+                                                const index_t (&idx)[bond_lanes], bond_vec& xs,
+                                                bond_vec& ys) {
+  using d2 = double __attribute__((vector_size(2 * sizeof(double))));
+  d2 q[bond_lanes];
+  for (std::size_t i = 0; i < bond_lanes; ++i) std::memcpy(&q[i], p[idx[i]].data(), sizeof q[i]);
+#if ROCKDEM_BOND_LANES == 4
+  const bond_vec lo = __builtin_shufflevector(q[0], q[2], 0, 1, 2, 3);  // x0 y0 x2 y2
+  const bond_vec hi = __builtin_shufflevector(q[1], q[3], 0, 1, 2, 3);  // x1 y1 x3 y3
+  xs = __builtin_shufflevector(lo, hi, 0, 4, 2, 6);
+  ys = __builtin_shufflevector(lo, hi, 1, 5, 3, 7);
+#else
+  xs = __builtin_shufflevector(q[0], q[1], 0, 2);
+  ys = __builtin_shufflevector(q[0], q[1], 1, 3);
+#endif
+}
+
+/// @brief W numbers v[idx[i]] as a vector of lanes, built whole.
+template <std::size_t... I>
+[[gnu::always_inline]] inline bond_vec gather_lanes(const double* __restrict v,
+                                                    const index_t (&idx)[sizeof...(I)],
+                                                    std::index_sequence<I...>) {
+  return bond_vec{v[idx[I]]...};
+}
+
 /// @brief A law whose step the SIMD group can run: eq 1-3 and the criteria on lanes.
 template <class Law>
 concept lane_law = requires(const Law& law, bond_vec v) {
@@ -36,18 +64,24 @@ concept lane_law = requires(const Law& law, bond_vec v) {
 
 /// @brief Add the W bonds' terms to their particles in list order, one load at a time: a force
 /// as a pair of doubles, a damping block as four floats and two (b's with xw and yw negated,
-/// which is exact). Every entry gets the same additions in the same order as from
-/// detail::scatter_bond, so the same bits, in about half the instructions.
-template <bool Rot, bool Implicit, std::size_t... I>
+/// which is exact). The pairs and blocks are sorted out of the lanes by shuffles (a transpose).
+/// Every entry gets the same additions in the same order as from detail::scatter_bond, so the
+/// same bits, in about a third of the instructions.
+template <bool Rot, bool Implicit>
 [[gnu::always_inline]] inline void scatter_group(const bond_terms<bond_vec>& o,
-                                                 const index_t (&a)[sizeof...(I)],
-                                                 const index_t (&b)[sizeof...(I)],
-                                                 vec2* __restrict f, double* __restrict tq,
-                                                 damping_block* __restrict blk,
-                                                 std::index_sequence<I...>) {
+                                                 const index_t (&a)[bond_lanes],
+                                                 const index_t (&b)[bond_lanes], vec2* __restrict f,
+                                                 double* __restrict tq,
+                                                 damping_block* __restrict blk) {
+  constexpr std::size_t W = bond_lanes;
   using d2 = double __attribute__((vector_size(2 * sizeof(double))));
   using f4 = float __attribute__((vector_size(4 * sizeof(float))));
   using f2 = float __attribute__((vector_size(2 * sizeof(float))));
+  static_assert(offsetof(damping_block, yw) == 4 * sizeof(float));
+  // The bonds' force pairs (fx, fy), block heads (xx, xy, yy, xw) and tails (yw, ww).
+  d2 pair[W];
+  [[maybe_unused]] f4 head[W];
+  [[maybe_unused]] f2 tail[W];
   [[maybe_unused]] bond_fvec bxx{}, bxy{}, byy{}, bxw{}, byw{}, bww{};
   if constexpr (Implicit) {
     bxx = __builtin_convertvector(o.bxx, bond_fvec);
@@ -59,46 +93,86 @@ template <bool Rot, bool Implicit, std::size_t... I>
       bww = __builtin_convertvector(o.bww, bond_fvec);
     }
   }
-  auto one = [&](auto lane) {
-    constexpr std::size_t i = decltype(lane)::value;
+#if ROCKDEM_BOND_LANES == 4
+  {
+    const bond_vec u = __builtin_shufflevector(o.fax, o.fay, 0, 4, 2, 6);  // x0 y0 x2 y2
+    const bond_vec w = __builtin_shufflevector(o.fax, o.fay, 1, 5, 3, 7);  // x1 y1 x3 y3
+    pair[0] = __builtin_shufflevector(u, u, 0, 1), pair[2] = __builtin_shufflevector(u, u, 2, 3);
+    pair[1] = __builtin_shufflevector(w, w, 0, 1), pair[3] = __builtin_shufflevector(w, w, 2, 3);
+  }
+  if constexpr (Implicit) {
+    const f4 t0 = __builtin_shufflevector(bxx, bxy, 0, 4, 1, 5);  // xx0 xy0 xx1 xy1
+    const f4 t1 = __builtin_shufflevector(byy, bxw, 0, 4, 1, 5);  // yy0 xw0 yy1 xw1
+    const f4 t2 = __builtin_shufflevector(bxx, bxy, 2, 6, 3, 7);
+    const f4 t3 = __builtin_shufflevector(byy, bxw, 2, 6, 3, 7);
+    head[0] = __builtin_shufflevector(t0, t1, 0, 1, 4, 5);
+    head[1] = __builtin_shufflevector(t0, t1, 2, 3, 6, 7);
+    head[2] = __builtin_shufflevector(t2, t3, 0, 1, 4, 5);
+    head[3] = __builtin_shufflevector(t2, t3, 2, 3, 6, 7);
+    const f4 u0 = __builtin_shufflevector(byw, bww, 0, 4, 1, 5);  // yw0 ww0 yw1 ww1
+    const f4 u1 = __builtin_shufflevector(byw, bww, 2, 6, 3, 7);
+    tail[0] = __builtin_shufflevector(u0, u0, 0, 1),
+    tail[1] = __builtin_shufflevector(u0, u0, 2, 3);
+    tail[2] = __builtin_shufflevector(u1, u1, 0, 1),
+    tail[3] = __builtin_shufflevector(u1, u1, 2, 3);
+  }
+#elif ROCKDEM_BOND_LANES == 2
+  pair[0] = __builtin_shufflevector(o.fax, o.fay, 0, 2);
+  pair[1] = __builtin_shufflevector(o.fax, o.fay, 1, 3);
+  if constexpr (Implicit) {
+    const f4 t0 = __builtin_shufflevector(bxx, bxy, 0, 2, 1, 3);  // xx0 xy0 xx1 xy1
+    const f4 t1 = __builtin_shufflevector(byy, bxw, 0, 2, 1, 3);  // yy0 xw0 yy1 xw1
+    head[0] = __builtin_shufflevector(t0, t1, 0, 1, 4, 5);
+    head[1] = __builtin_shufflevector(t0, t1, 2, 3, 6, 7);
+    const f4 u = __builtin_shufflevector(byw, bww, 0, 2, 1, 3);  // yw0 ww0 yw1 ww1
+    tail[0] = __builtin_shufflevector(u, u, 0, 1), tail[1] = __builtin_shufflevector(u, u, 2, 3);
+  }
+#else
+  for (std::size_t i = 0; i < W; ++i) {
+    pair[i] = d2{o.fax[i], o.fay[i]};
+    head[i] = f4{bxx[i], bxy[i], byy[i], bxw[i]};
+    tail[i] = f2{byw[i], bww[i]};
+  }
+#endif
+  [[maybe_unused]] double ta[W], tb[W];
+  if constexpr (Rot) {
+    std::memcpy(ta, &o.ta, sizeof ta);
+    std::memcpy(tb, &o.tb, sizeof tb);
+  }
+  for (std::size_t i = 0; i < W; ++i) {
     const index_t ai = a[i], bi = b[i];
     if constexpr (Implicit) {
-      static_assert(offsetof(damping_block, yw) == 4 * sizeof(float));
-      const f4 head = {bxx[i], bxy[i], byy[i], bxw[i]};
       f4 h;
       std::memcpy(&h, &blk[ai].xx, sizeof h);
-      h += head;
+      h += head[i];
       std::memcpy(&blk[ai].xx, &h, sizeof h);
       std::memcpy(&h, &blk[bi].xx, sizeof h);
-      h += head * f4{1.0f, 1.0f, 1.0f, -1.0f};
+      h += head[i] * f4{1.0f, 1.0f, 1.0f, -1.0f};
       std::memcpy(&blk[bi].xx, &h, sizeof h);
       if constexpr (Rot) {
-        const f2 tail = {byw[i], bww[i]};
         f2 t;
         std::memcpy(&t, &blk[ai].yw, sizeof t);
-        t += tail;
+        t += tail[i];
         std::memcpy(&blk[ai].yw, &t, sizeof t);
         std::memcpy(&t, &blk[bi].yw, sizeof t);
-        t += tail * f2{-1.0f, 1.0f};
+        t += tail[i] * f2{-1.0f, 1.0f};
         std::memcpy(&blk[bi].yw, &t, sizeof t);
       }
     }
     // b's force is -a's to the bit (bond_loads: Fb = -Fa term by term, and IEEE rounding is
     // symmetric), so f[b] - p adds exactly what scatter_bond adds.
-    const d2 p = {o.fax[i], o.fay[i]};
     d2 s;
     std::memcpy(&s, f[ai].data(), sizeof s);
-    s += p;
+    s += pair[i];
     std::memcpy(f[ai].data(), &s, sizeof s);
     std::memcpy(&s, f[bi].data(), sizeof s);
-    s -= p;
+    s -= pair[i];
     std::memcpy(f[bi].data(), &s, sizeof s);
     if constexpr (Rot) {
-      tq[ai] += o.ta[i];
-      tq[bi] += o.tb[i];
+      tq[ai] += ta[i];
+      tq[bi] += tb[i];
     }
-  };
-  (one(std::integral_constant<std::size_t, I>{}), ...);
+  }
 }
 
 /// @brief The W = bond_lanes bonds g[0..W) at once. Returns false, having changed nothing, when
@@ -122,10 +196,13 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
   if (outside) [[unlikely]]
     return false;
   T xax, xay, xbx, xby, vax, vay, vbx, vby, wa{}, wb{};
-  for (std::size_t i = 0; i < W; ++i) {
-    xax[i] = x[a[i]].x(), xay[i] = x[a[i]].y(), xbx[i] = x[b[i]].x(), xby[i] = x[b[i]].y();
-    vax[i] = v[a[i]].x(), vay[i] = v[a[i]].y(), vbx[i] = v[b[i]].x(), vby[i] = v[b[i]].y();
-    if constexpr (Rot) wa[i] = om[a[i]], wb[i] = om[b[i]];
+  gather_pairs(x, a, xax, xay);
+  gather_pairs(x, b, xbx, xby);
+  gather_pairs(v, a, vax, vay);
+  gather_pairs(v, b, vbx, vby);
+  if constexpr (Rot) {
+    wa = gather_lanes(om, a, std::make_index_sequence<W>{});
+    wb = gather_lanes(om, b, std::make_index_sequence<W>{});
   }
   const T dx = xbx - xax, dy = xby - xay;
   const T d2 = dx * dx + dy * dy;
@@ -150,7 +227,7 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
     for (std::size_t i = 0; i < W; ++i) cn[i] = g[i].c.cn, cs[i] = g[i].c.cs;
   bond_terms<T> o;
   bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fn, l.fs, l.m, cn, cs, o);
-  scatter_group<Rot, Implicit>(o, a, b, f, tq, blk, std::make_index_sequence<W>{});
+  scatter_group<Rot, Implicit>(o, a, b, f, tq, blk);
   return true;
 }
 #endif
