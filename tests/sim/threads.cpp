@@ -167,9 +167,10 @@ TEST_CASE("the SIMD bond groups give the same run as one bond at a time") {
   CHECK(grouped.st.broken > 50);
 }
 
-TEST_CASE("the bond loop on AVX2 gives the same run as on the build's own lanes") {
-  // settings::wide_lanes picks, where the processor has AVX2, the bond loop compiled for it
-  // (4 bonds a group, sim/bond_loop.inl) over the build's own (2 without -mavx). Neither
+TEST_CASE("the SIMD loops on AVX2 give the same run as on the build's own lanes") {
+  // settings::wide_lanes picks, where the processor has AVX2, the bond loop and the leapfrog's
+  // implicit update compiled for it (4 bonds or particles a group, sim/bond_loop.inl,
+  // integrate/leapfrog_group.inl) over the build's own (2 without -mavx). Neither
   // contracts multiply-adds, so the runs must agree bit for bit, through breakage, with 1 and 2
   // threads.
   for (unsigned threads : {1u, 2u}) {
@@ -178,7 +179,7 @@ TEST_CASE("the bond loop on AVX2 gives the same run as on the build's own lanes"
     MESSAGE(threads << " thread(s): bond loop lanes " << rockdem::bond_loop_lanes(wide.config)
                     << " against " << rockdem::bond_loop_lanes(own.config));
     CHECK(rockdem::bond_loop_lanes(own.config) == rockdem::detail::generic::bond_lanes);
-#if defined(ROCKDEM_AVX2_BOND_LOOP)
+#if defined(ROCKDEM_AVX2_COPIES)
     if (__builtin_cpu_supports("avx2")) CHECK(rockdem::bond_loop_lanes(wide.config) == 4);
 #endif
     for (int block = 0; block < 4; ++block) {

@@ -9,7 +9,22 @@
 #include <immintrin.h>
 #endif
 
+/// Defined where rockdem's hot SIMD loops are compiled a second time for AVX2 (GCC on x86-64,
+/// the build not targeting AVX itself), to be picked at run time where the processor has it:
+/// sim/bond_loop.inl, integrate/leapfrog_group.inl, settings::wide_lanes.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX__)
+#define ROCKDEM_AVX2_COPIES 1
+#endif
+
 namespace rockdem::detail {
+
+#if defined(ROCKDEM_AVX2_COPIES)
+/// @brief Whether this processor (and its operating system) runs AVX2; asked once.
+inline bool processor_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
 
 #if defined(__GNUC__)
 /// @brief Lane-wise square root of a vector of doubles: one sqrtpd where the target has it (IEEE

@@ -21,6 +21,77 @@ struct update_report {
   bool finite = true;
 };
 
+namespace detail {
+
+/// @brief The velocity increment of the implicit scheme (class comment) on numbers or lanes:
+/// (M + 2 dt B) du = dt F divided through by M, by Cramer's rule (the matrix is similar to a
+/// positive definite one). ci = dt / m, cj = dt / I; b* are the block's entries.
+template <bool Rot, class T>
+[[gnu::always_inline]] inline void implicit_increment(const T& ci, const T& cj, const T& fx,
+                                                      const T& fy, const T& tq, const T& bxx,
+                                                      const T& bxy, const T& byy, const T& bxw,
+                                                      const T& byw, const T& bww, T& u0, T& u1,
+                                                      T& u2) {
+  if constexpr (Rot) {
+    const T r0 = ci * fx, r1 = ci * fy, r2 = cj * tq;
+    const T c2 = 2.0 * ci, d2 = 2.0 * cj;
+    const T a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a02 = c2 * bxw;
+    const T a10 = a01, a11 = 1.0 + c2 * byy, a12 = c2 * byw;
+    const T a20 = d2 * bxw, a21 = d2 * byw, a22 = 1.0 + d2 * bww;
+    const T c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22, c02 = a10 * a21 - a11 * a20;
+    const T inv_det = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
+    u0 = (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) * inv_det;
+    u1 = (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
+    u2 = (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
+  } else {
+    (void)cj, (void)tq, (void)bxw, (void)byw, (void)bww;
+    const T r0 = ci * fx, r1 = ci * fy;
+    const T c2 = 2.0 * ci;
+    const T a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a11 = 1.0 + c2 * byy;
+    const T inv_det = 1.0 / (a00 * a11 - a01 * a01);
+    u0 = (a11 * r0 - a01 * r1) * inv_det;
+    u1 = (a00 * r1 - a01 * r0) * inv_det;
+    u2 = T{};
+  }
+}
+
+/// @brief The instability detector's bookkeeping for particle i, whose step moved it
+/// move_r / r radii: the division only where a new largest is found.
+inline void report_move(update_report& rep, std::size_t i, double move_r, double r) {
+  if (!(move_r <= rep.max_relative_move * r)) [[unlikely]] {  // also catches NaN
+    const double move = move_r / r;
+    if (!std::isfinite(move)) {
+      if (rep.finite) rep.worst = i;
+      rep.finite = false;
+    }
+    if (rep.finite) {
+      rep.max_relative_move = move;
+      rep.worst = i;
+    }
+  }
+}
+
+}  // namespace detail
+
+}  // namespace rockdem::integrate
+
+// The implicit update in SIMD groups, for the build's own target and, where GCC builds for
+// x86-64 without AVX, once more for AVX2 (4 particles a group), picked at run time as the bond
+// loop is (core/lanes.hpp, ROCKDEM_AVX2_COPIES; sim/bond_loop.inl).
+#define ROCKDEM_LEAPFROG_LANES 2
+#define ROCKDEM_LEAPFROG_NS generic
+#include "rockdem/integrate/leapfrog_group.inl"
+#if defined(ROCKDEM_AVX2_COPIES)
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define ROCKDEM_LEAPFROG_LANES 4
+#define ROCKDEM_LEAPFROG_NS avx2
+#include "rockdem/integrate/leapfrog_group.inl"
+#pragma GCC pop_options
+#endif
+
+namespace rockdem::integrate {
+
 /// @brief Leapfrog: v(n+1/2) = v(n-1/2) + dt F(n) / m, x(n+1) = x(n) + dt v(n+1/2).
 ///
 /// With implicit dashpots, F holds the springs and every dashpot's force at the old velocities,
@@ -44,46 +115,17 @@ struct leapfrog {
   }
 
   /// @brief The update of particles [first, last) only (the step runs ranges in parallel).
+  /// wide_lanes: the implicit groups may run on AVX2, 4 particles a group (the caller has
+  /// checked the processor: settings::wide_lanes); the same bits either way.
   template <bool Rot, bool Implicit>
   static update_report advance(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
-                               double local_alpha, std::size_t first, std::size_t last) {
-    if (local_alpha > 0) return update<true>(p, l, dt, local_alpha, first, last);
-    return update<false>(p, l, dt, 0.0, first, last);
+                               double local_alpha, std::size_t first, std::size_t last,
+                               bool wide_lanes = false) {
+    if (local_alpha > 0) return update<true>(p, l, dt, local_alpha, first, last, wide_lanes);
+    return update<false>(p, l, dt, 0.0, first, last, wide_lanes);
   }
 
 private:
-  /// @brief The velocity increment of the implicit scheme (class comment) on numbers or lanes:
-  /// (M + 2 dt B) du = dt F divided through by M, by Cramer's rule (the matrix is similar to a
-  /// positive definite one). ci = dt / m, cj = dt / I; b* are the block's entries.
-  template <bool Rot, class T>
-  [[gnu::always_inline]] static void implicit_increment(const T& ci, const T& cj, const T& fx,
-                                                        const T& fy, const T& tq, const T& bxx,
-                                                        const T& bxy, const T& byy, const T& bxw,
-                                                        const T& byw, const T& bww, T& u0, T& u1,
-                                                        T& u2) {
-    if constexpr (Rot) {
-      const T r0 = ci * fx, r1 = ci * fy, r2 = cj * tq;
-      const T c2 = 2.0 * ci, d2 = 2.0 * cj;
-      const T a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a02 = c2 * bxw;
-      const T a10 = a01, a11 = 1.0 + c2 * byy, a12 = c2 * byw;
-      const T a20 = d2 * bxw, a21 = d2 * byw, a22 = 1.0 + d2 * bww;
-      const T c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22, c02 = a10 * a21 - a11 * a20;
-      const T inv_det = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
-      u0 = (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) * inv_det;
-      u1 = (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) * inv_det;
-      u2 = (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) * inv_det;
-    } else {
-      (void)cj, (void)tq, (void)bxw, (void)byw, (void)bww;
-      const T r0 = ci * fx, r1 = ci * fy;
-      const T c2 = 2.0 * ci;
-      const T a00 = 1.0 + c2 * bxx, a01 = c2 * bxy, a11 = 1.0 + c2 * byy;
-      const T inv_det = 1.0 / (a00 * a11 - a01 * a01);
-      u0 = (a11 * r0 - a01 * r1) * inv_det;
-      u1 = (a00 * r1 - a01 * r0) * inv_det;
-      u2 = T{};
-    }
-  }
-
   /// @brief x += dt v (and theta += dt w) for particle i at its new velocity, and the instability
   /// detector's bookkeeping: the step's move in radii, dt |v| / r + dt |w|, compared as
   /// dt |v| + dt |w| r against the largest so far times r.
@@ -95,88 +137,25 @@ private:
     const double r = p.r[i];
     double move_r = dt * p.v[i].norm();
     if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[i]) * r;
-    report_move(rep, i, move_r, r);
+    detail::report_move(rep, i, move_r, r);
   }
-
-  /// @brief The instability detector's bookkeeping for particle i, whose step moved it
-  /// move_r / r radii: the division only where a new largest is found.
-  static void report_move(update_report& rep, std::size_t i, double move_r, double r) {
-    if (!(move_r <= rep.max_relative_move * r)) [[unlikely]] {  // also catches NaN
-      const double move = move_r / r;
-      if (!std::isfinite(move)) {
-        if (rep.finite) rep.worst = i;
-        rep.finite = false;
-      }
-      if (rep.finite) {
-        rep.max_relative_move = move;
-        rep.worst = i;
-      }
-    }
-  }
-
-#if defined(__GNUC__)
-  static constexpr std::size_t lanes = 2;
-  using vd = double __attribute__((vector_size(lanes * sizeof(double))));
-
-  /// @brief The implicit update of particles [i, i + lanes) at once, lane by lane the same
-  /// operations as the scalar loop (so the same bits).
-  template <bool Rot>
-  [[gnu::always_inline]] static void implicit_group(particle_store<Rot>& p, loads<Rot, true>& l,
-                                                    double dt, std::size_t i, update_report& rep) {
-    constexpr std::size_t W = lanes;
-    vd im, ij{}, fx, fy, tq{}, bxx, bxy, byy, bxw{}, byw{}, bww{};
-    for (std::size_t k = 0; k < W; ++k) {
-      const std::size_t j = i + k;
-      im[k] = p.inv_mass[j];
-      fx[k] = l.f[j].x(), fy[k] = l.f[j].y();
-      const damping_block& b = l.block[j];
-      bxx[k] = b.xx, bxy[k] = b.xy, byy[k] = b.yy;
-      if constexpr (Rot) {
-        ij[k] = p.rot.inv_inertia[j];
-        tq[k] = l.torque[j];
-        bxw[k] = b.xw, byw[k] = b.yw, bww[k] = b.ww;
-      }
-    }
-    const vd ci = dt * im, cj = dt * ij;
-    vd u0, u1, u2;
-    implicit_increment<Rot>(ci, cj, fx, fy, tq, bxx, bxy, byy, bxw, byw, bww, u0, u1, u2);
-    // The new velocities and move(), lane by lane the same operations.
-    vd vx, vy, w{}, r;
-    for (std::size_t k = 0; k < W; ++k) {
-      const std::size_t j = i + k;
-      vx[k] = p.v[j].x() + u0[k];
-      vy[k] = p.v[j].y() + u1[k];
-      if constexpr (Rot) w[k] = p.rot.omega[j] + u2[k];
-      r[k] = p.r[j];
-    }
-    vd move_r = dt * detail::lane_sqrt(vx * vx + vy * vy);
-    if constexpr (Rot) {
-      vd aw;
-      for (std::size_t k = 0; k < W; ++k) aw[k] = std::abs(w[k]);
-      move_r += dt * aw * r;
-    }
-    for (std::size_t k = 0; k < W; ++k) {
-      const std::size_t j = i + k;
-      p.v[j] = vec2(vx[k], vy[k]);
-      p.x[j] += dt * p.v[j];
-      if constexpr (Rot) {
-        p.rot.omega[j] = w[k];
-        p.rot.theta[j] += dt * w[k];
-      }
-      report_move(rep, j, move_r[k], r[k]);
-    }
-  }
-#endif
 
   template <bool Local, bool Rot, bool Implicit>
   static update_report update(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
-                              double local_alpha, std::size_t first, std::size_t last) {
+                              double local_alpha, std::size_t first, std::size_t last,
+                              [[maybe_unused]] bool wide_lanes) {
     update_report rep;
     rep.worst = first;
     std::size_t i = first;
 #if defined(__GNUC__)
-    if constexpr (Implicit && !Local)
-      for (; i + lanes <= last; i += lanes) implicit_group(p, l, dt, i, rep);
+    if constexpr (Implicit && !Local) {
+#if defined(ROCKDEM_AVX2_COPIES)
+      if (wide_lanes)
+        i = detail::avx2::implicit_groups(p, l, dt, first, last, rep);
+      else
+#endif
+        i = detail::generic::implicit_groups(p, l, dt, first, last, rep);
+    }
 #endif
     for (; i < last; ++i) {
       vec2 f = l.f[i];
@@ -198,8 +177,9 @@ private:
         double cj = 0;
         if constexpr (Rot) cj = dt * p.rot.inv_inertia[i];
         double u0, u1, u2;
-        implicit_increment<Rot>(ci, cj, f.x(), f.y(), tq, double{b.xx}, double{b.xy}, double{b.yy},
-                                double{b.xw}, double{b.yw}, double{b.ww}, u0, u1, u2);
+        detail::implicit_increment<Rot>(ci, cj, f.x(), f.y(), tq, double{b.xx}, double{b.xy},
+                                        double{b.yy}, double{b.xw}, double{b.yw}, double{b.ww}, u0,
+                                        u1, u2);
         p.v[i] += vec2(u0, u1);
         if constexpr (Rot) p.rot.omega[i] += u2;
       } else {

@@ -148,9 +148,10 @@ struct settings {
   /// between the colours and the integrator: sim/step.hpp, detail::one_pass_step); false: always
   /// the phased schedule. The same results either way; a switch for comparing the two.
   bool one_pass = true;
-  /// Run the bond loop on AVX2, 4 bonds a group, where the processor has it and the build has
-  /// not enabled AVX itself (GCC on x86-64: sim/bond_loop.inl); false: the build's own 2 lanes.
-  /// The same results either way (no fused multiply-adds); a switch for comparing the two.
+  /// Run the bond loop and the leapfrog's implicit update on AVX2, 4 bonds or particles a group,
+  /// where the processor has it and the build has not enabled AVX itself (GCC on x86-64:
+  /// sim/bond_loop.inl, integrate/leapfrog_group.inl); false: the build's own 2 lanes. The same
+  /// results either way (no fused multiply-adds); a switch for comparing the two.
   bool wide_lanes = true;
 
   void validate() const {

@@ -261,9 +261,7 @@ template <bool Rot, bool Implicit, class T>
 #define ROCKDEM_BOND_NS generic
 #include "rockdem/sim/bond_loop.inl"
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX__)
-/// Defined where the step can run the bond loop on AVX2 (4 lanes) when the processor has it.
-#define ROCKDEM_AVX2_BOND_LOOP 1
+#if defined(ROCKDEM_AVX2_COPIES)
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #define ROCKDEM_BOND_LANES 4
@@ -276,17 +274,10 @@ namespace rockdem {
 
 namespace detail {
 
-#if defined(ROCKDEM_AVX2_BOND_LOOP)
-/// @brief Whether this processor (and its operating system) runs AVX2; asked once.
-inline bool processor_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-#endif
-
-/// @brief Whether the step runs the bond loop of namespace avx2 (bond_loop.inl).
-inline bool use_avx2_bond_loop(const settings& config) {
-#if defined(ROCKDEM_AVX2_BOND_LOOP)
+/// @brief Whether the step runs the AVX2 copies of its SIMD loops (bond_loop.inl,
+/// integrate/leapfrog_group.inl).
+inline bool use_avx2_lanes(const settings& config) {
+#if defined(ROCKDEM_AVX2_COPIES)
   return config.wide_lanes && processor_has_avx2();
 #else
   (void)config;
@@ -323,9 +314,9 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
     (void)lo;
     (void)hi;
     bond_event ev;
-    [[maybe_unused]] const bool wide = use_avx2_bond_loop(sim.config);
+    [[maybe_unused]] const bool wide = use_avx2_lanes(sim.config);
     for (std::size_t q = first; q < last; ++q) {
-#if defined(ROCKDEM_AVX2_BOND_LOOP)
+#if defined(ROCKDEM_AVX2_COPIES)
       if (wide)
         q = avx2::bond_loop<rot, M::damper::viscous, M::implicit_damping>(
             law, st.bonds.data(), q, last, limit, p.x.data(), p.v.data(), om, w.load.f.data(), tq,
@@ -360,7 +351,7 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
 /// vector extension. The results do not depend on it.
 inline std::size_t bond_loop_lanes(const settings& config) {
 #if defined(__GNUC__)
-  return detail::use_avx2_bond_loop(config) ? 4 : detail::generic::bond_lanes;
+  return detail::use_avx2_lanes(config) ? 4 : detail::generic::bond_lanes;
 #else
   (void)config;
   return 1;
@@ -791,6 +782,17 @@ concept range_integrator = requires(P& p, L& l) {
   {I::advance(p, l, 0.0, 0.0, std::size_t{}, std::size_t{})};
 };
 
+/// @brief A range integrator's update of [first, last), told whether it may run AVX2 copies of
+/// its loops where it has them (leapfrog: integrate/leapfrog_group.inl).
+template <class I, class P, class L>
+integrate::update_report advance_range(const settings& config, P& p, L& l, double dt, double alpha,
+                                       std::size_t first, std::size_t last) {
+  if constexpr (requires { I::advance(p, l, dt, alpha, first, last, true); })
+    return I::advance(p, l, dt, alpha, first, last, use_avx2_lanes(config));
+  else
+    return I::advance(p, l, dt, alpha, first, last);
+}
+
 /// @brief The integrator over all particles, in parallel where it updates particle ranges; the
 /// reports are merged in index order so the diagnosis is the same for any thread count.
 template <class M>
@@ -804,7 +806,7 @@ integrate::update_report advance_all(simulation<M>& sim) {
     std::array<integrate::update_report, parallel::max_blocks> part{};
     const std::size_t parts =
         parallel::for_each_block(pool, p.size(), [&](std::size_t k, std::size_t b, std::size_t e) {
-          part[k] = I::advance(p, l, sim.dt, alpha, b, e);
+          part[k] = advance_range<I>(sim.config, p, l, sim.dt, alpha, b, e);
         });
     integrate::update_report rep = part[0];
     for (std::size_t k = 1; k < parts; ++k) {
@@ -941,11 +943,11 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
         }
         const std::size_t lo = plan.begin(c0), hi = plan.end(c1 - 1);
         const std::size_t seam = t == 0 ? lo : plan.begin(c0 + reach);
-        rest_part[t] = I::advance(p, w.load, sim.dt, alpha, seam, hi);
+        rest_part[t] = advance_range<I>(sim.config, p, w.load, sim.dt, alpha, seam, hi);
         if (t > 0) {
           for (std::size_t c = c0 - reach; c < c0; ++c)
             if (!wait(c)) return;
-          seam_part[t] = I::advance(p, w.load, sim.dt, alpha, lo, seam);
+          seam_part[t] = advance_range<I>(sim.config, p, w.load, sim.dt, alpha, lo, seam);
         }
         busy[t] = std::chrono::duration<double, std::nano>(clock::now() - t0 - waited).count();
       } catch (...) {
