@@ -196,6 +196,39 @@ TEST_CASE("the SIMD loops on AVX2 give the same run as on the build's own lanes"
   }
 }
 
+TEST_CASE(
+    "the skin check swept by the one-pass threads is the full sweep's, and restore drops it") {
+  // After a one-pass step, its threads' largest move since the rebuild (scratch::drift) stands
+  // in for the next step's sweep in needs_rebuild: it must be the same number, and must not
+  // outlive a restore that moves the particles back.
+  auto two = compressed_specimen(2, true);
+  const auto before = rockdem::snapshot(two);
+  rockdem::run(two, 40);
+  REQUIRE(two.work.one_pass_steps == 40);
+  const auto& st = two.st;
+  const double sweep = rockdem::detail::max_drift2(st.particles.x.data(), st.x_at_rebuild.data(), 0,
+                                                   st.particles.size());
+  CHECK(two.work.drift.step == st.step);
+  CHECK(two.work.drift.rebuilds == st.rebuilds);
+  CHECK(two.work.drift.d2 == sweep);
+  CHECK(sweep > 0);
+  // A state of the same step and rebuild count with other positions: the swept move must go.
+  auto other = compressed_specimen(2, true);
+  other.st.walls[1].velocity *= 3.0;
+  rockdem::run(other, 40);
+  REQUIRE(other.st.step == st.step);
+  REQUIRE(other.st.rebuilds == st.rebuilds);
+  REQUIRE(!(other.st.particles == st.particles));
+  rockdem::restore(two, rockdem::snapshot(other));
+  CHECK(two.work.drift.step != two.st.step);
+  // And a run restored to its start takes the same steps again, bit for bit.
+  rockdem::restore(two, before);
+  auto again = compressed_specimen(2, true);
+  rockdem::run(two, 40);
+  rockdem::run(again, 40);
+  CHECK(two.st.particles == again.st.particles);
+}
+
 TEST_CASE("threads outside [1, 256] are refused by name") {
   rockdem::settings cfg;
   cfg.threads = 0;

@@ -513,6 +513,7 @@ void save_checkpoint(const std::filesystem::path& path, const simulation<M>& sim
 template <class M>
 void load_checkpoint(const std::filesystem::path& path, simulation<M>& sim) {
   sim.st = deserialize<M>(read_file(path), path.string());
+  sim.work.drift = {};  // new positions: the next skin check sweeps them
 }
 
 // --- run checkpoints: named, versioned sections
@@ -765,6 +766,7 @@ template <class M>
 void load_simulation(const run_checkpoint& c, simulation<M>& sim) {
   saved_simulation<M> s = read_simulation<M>(c);
   sim.st = std::move(s.st);
+  sim.work.drift = {};  // new positions: the next skin check sweeps them
   sim.dt = s.dt;
   sim.skin = s.skin;
 }

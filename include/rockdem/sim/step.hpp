@@ -112,39 +112,55 @@ void rebuild_neighbors(simulation<M>& sim) {
   }
 }
 
+namespace detail {
+
+/// @brief The largest |x[i] - x0[i]|^2 over [b, e) (a maximum: exact, in any order).
+inline double max_drift2(const vec2* __restrict x, const vec2* __restrict x0, std::size_t b,
+                         std::size_t e) {
+  double d2 = 0;
+  std::size_t i = b;
+#if defined(__GNUC__)
+  // Two particles at a time: the same squared norms (dx^2 + dy^2), their maximum (exact).
+  using v2 = double __attribute__((vector_size(2 * sizeof(double))));
+  v2 m2{};
+  for (; i + 2 <= e; i += 2) {
+    const v2 dx = {x[i].x() - x0[i].x(), x[i + 1].x() - x0[i + 1].x()};
+    const v2 dy = {x[i].y() - x0[i].y(), x[i + 1].y() - x0[i + 1].y()};
+    const v2 q = dx * dx + dy * dy;
+    m2 = m2 < q ? q : m2;
+  }
+  d2 = std::max(m2[0], m2[1]);
+#endif
+  for (; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
+  return d2;
+}
+
+}  // namespace detail
+
 /// @brief True when some pair may have come within contact since the last rebuild: a particle
 /// moved more than half the skin, or a particle and a platen together moved more than the skin.
-/// The particles' sweep runs on the simulation's threads (a maximum: the same for any count).
+/// The particles' sweep runs on the simulation's threads (a maximum: the same for any count);
+/// after a one-pass step its threads have already swept (scratch::drift).
 template <class M>
 bool needs_rebuild(simulation<M>& sim) {
   if constexpr (!M::has_contacts) {
     return false;
   } else {
     const auto& st = sim.st;
-    const vec2* x = st.particles.x.data();
-    const vec2* x0 = st.x_at_rebuild.data();
-    parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
-    const std::size_t n = st.particles.size();
-    std::array<double, parallel::max_blocks> part{};
-    parallel::for_each_block(pool, n, [&](std::size_t k, std::size_t b, std::size_t e) {
-      double d2 = 0;
-      std::size_t i = b;
-#if defined(__GNUC__)
-      // Two particles at a time: the same squared norms (dx^2 + dy^2), their maximum (exact).
-      using v2 = double __attribute__((vector_size(2 * sizeof(double))));
-      v2 m2{};
-      for (; i + 2 <= e; i += 2) {
-        const v2 dx = {x[i].x() - x0[i].x(), x[i + 1].x() - x0[i + 1].x()};
-        const v2 dy = {x[i].y() - x0[i].y(), x[i + 1].y() - x0[i + 1].y()};
-        const v2 q = dx * dx + dy * dy;
-        m2 = m2 < q ? q : m2;
-      }
-      d2 = std::max(m2[0], m2[1]);
-#endif
-      for (; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
-      part[k] = d2;
-    });
-    const double dmax = std::sqrt(*std::max_element(part.begin(), part.end()));
+    const auto& drift = sim.work.drift;
+    double d2max = drift.d2;
+    if (drift.step != st.step || drift.rebuilds != st.rebuilds) {
+      const vec2* x = st.particles.x.data();
+      const vec2* x0 = st.x_at_rebuild.data();
+      parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
+      std::array<double, parallel::max_blocks> part{};
+      parallel::for_each_block(pool, st.particles.size(),
+                               [&](std::size_t k, std::size_t b, std::size_t e) {
+                                 part[k] = detail::max_drift2(x, x0, b, e);
+                               });
+      d2max = *std::max_element(part.begin(), part.end());
+    }
+    const double dmax = std::sqrt(d2max);
     double wmax = 0;
     for (std::size_t k = 0; k < st.walls.size(); ++k)
       wmax = std::max(wmax, (st.walls[k].point - st.wall_at_rebuild[k]).norm());
@@ -914,7 +930,7 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
     const double alpha = sim.law.damper.local_factor();
     // Thread t's reports: its first three chunks' particles (t > 0) and the rest of its run.
     std::array<integrate::update_report, parallel::max_pass_threads> seam_part{}, rest_part{};
-    std::array<double, parallel::max_pass_threads> busy{};
+    std::array<double, parallel::max_pass_threads> busy{}, drift_part{};
     std::atomic<bool> failed{false};
     using clock = std::chrono::steady_clock;
     auto job = [&](unsigned t) {
@@ -949,6 +965,9 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
             if (!wait(c)) return;
           seam_part[t] = advance_range<I>(sim.config, p, w.load, sim.dt, alpha, lo, seam);
         }
+        // The next step's skin check, while these positions are in cache.
+        if constexpr (M::has_contacts)
+          drift_part[t] = max_drift2(p.x.data(), st.x_at_rebuild.data(), lo, hi);
         busy[t] = std::chrono::duration<double, std::nano>(clock::now() - t0 - waited).count();
       } catch (...) {
         failed.store(true, std::memory_order_relaxed);
@@ -979,6 +998,9 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
     }
     finish_chunks<true, true>(sim, plan);
     ++w.one_pass_steps;
+    if constexpr (M::has_contacts)
+      w.drift = {*std::max_element(drift_part.begin(), drift_part.begin() + T), st.rebuilds,
+                 st.step + 1};
     // Bonds broken in this step keep the answer (pairs_within_reach).
     if (w.reach.ok && w.reach.step == st.step) {
       if constexpr (M::has_bonds) w.reach.bonds = st.bonds.size();
