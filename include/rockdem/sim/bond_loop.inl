@@ -7,6 +7,17 @@
 // the end. Neither target contracts a multiply and an add (AVX2 without FMA), and every lane
 // does the scalar path's operations in the same order, so both give the same bits.
 
+// The shuffles below need __builtin_shufflevector (GCC 12, Clang); without it the lanes are
+// sorted out one number at a time (the same bits).
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_shufflevector)
+#define ROCKDEM_BOND_SHUFFLE ROCKDEM_BOND_LANES
+#endif
+#endif
+#if !defined(ROCKDEM_BOND_SHUFFLE)
+#define ROCKDEM_BOND_SHUFFLE 0
+#endif
+
 namespace rockdem::detail::ROCKDEM_BOND_NS {
 
 #if defined(__GNUC__)
@@ -35,14 +46,16 @@ using bond_fvec = float __attribute__((vector_size(bond_lanes * sizeof(float))))
   using d2 = double __attribute__((vector_size(2 * sizeof(double))));
   d2 q[bond_lanes];
   for (std::size_t i = 0; i < bond_lanes; ++i) std::memcpy(&q[i], p[idx[i]].data(), sizeof q[i]);
-#if ROCKDEM_BOND_LANES == 4
+#if ROCKDEM_BOND_SHUFFLE == 4
   const bond_vec lo = __builtin_shufflevector(q[0], q[2], 0, 1, 2, 3);  // x0 y0 x2 y2
   const bond_vec hi = __builtin_shufflevector(q[1], q[3], 0, 1, 2, 3);  // x1 y1 x3 y3
   xs = __builtin_shufflevector(lo, hi, 0, 4, 2, 6);
   ys = __builtin_shufflevector(lo, hi, 1, 5, 3, 7);
-#else
+#elif ROCKDEM_BOND_SHUFFLE == 2
   xs = __builtin_shufflevector(q[0], q[1], 0, 2);
   ys = __builtin_shufflevector(q[0], q[1], 1, 3);
+#else
+  for (std::size_t i = 0; i < bond_lanes; ++i) xs[i] = q[i][0], ys[i] = q[i][1];
 #endif
 }
 
@@ -93,7 +106,7 @@ template <bool Rot, bool Implicit>
       bww = __builtin_convertvector(o.bww, bond_fvec);
     }
   }
-#if ROCKDEM_BOND_LANES == 4
+#if ROCKDEM_BOND_SHUFFLE == 4
   {
     const bond_vec u = __builtin_shufflevector(o.fax, o.fay, 0, 4, 2, 6);  // x0 y0 x2 y2
     const bond_vec w = __builtin_shufflevector(o.fax, o.fay, 1, 5, 3, 7);  // x1 y1 x3 y3
@@ -116,7 +129,7 @@ template <bool Rot, bool Implicit>
     tail[2] = __builtin_shufflevector(u1, u1, 0, 1),
     tail[3] = __builtin_shufflevector(u1, u1, 2, 3);
   }
-#elif ROCKDEM_BOND_LANES == 2
+#elif ROCKDEM_BOND_SHUFFLE == 2
   pair[0] = __builtin_shufflevector(o.fax, o.fay, 0, 2);
   pair[1] = __builtin_shufflevector(o.fax, o.fay, 1, 3);
   if constexpr (Implicit) {
@@ -296,3 +309,4 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
 
 #undef ROCKDEM_BOND_NS
 #undef ROCKDEM_BOND_LANES
+#undef ROCKDEM_BOND_SHUFFLE
