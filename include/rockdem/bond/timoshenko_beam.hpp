@@ -121,7 +121,7 @@ struct timoshenko_beam {
   template <class T, std::size_t W>
   static void gather(const state_type* const (&s)[W], lanes<T>& l) {
     static_assert(sizeof(T) == W * sizeof(double));
-    double kn[W], D[W], d0[W], fs[W], m[W];  // whole vectors below, not lane by lane
+    double kn[W]{}, D[W]{}, d0[W]{}, fs[W]{}, m[W]{};  // whole vectors below, not lane by lane
     for (std::size_t i = 0; i < W; ++i) {
       kn[i] = s[i]->kn;
       D[i] = s[i]->diameter;
