@@ -155,19 +155,20 @@ struct timoshenko_beam {
     m = m - kr * dw * dt;
     fn = -kn * (d - d0);
   }
-  /// @brief Section 2.2's criteria 1-2 as forces (sigma_c D, tau_c D), on numbers or lanes:
-  /// |fs| >= tau_c D written as two comparisons, so that it needs no absolute value.
-  template <class T>
-  auto breaks(const T& D, const T& fn, const T& fs) const {
+  /// @brief Section 2.2's criteria 1-2 as forces (sigma_c D, tau_c D), on numbers or lanes, into
+  /// `broke` (a bool, or a mask of lanes): |fs| >= tau_c D written as two comparisons, so that it
+  /// needs no absolute value. An out parameter, so that no vector is returned by value across the
+  /// instruction sets the bond loop is compiled for (sim/bond_loop.inl).
+  template <class T, class Mask>
+  void breaks(const T& D, const T& fn, const T& fs, Mask& broke) const {
     const T tau = shear_strength * D;
-    return (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
+    broke = (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
   }
-  /// @brief Whether any of W lanes breaks (the SIMD bond loop's test; a bool, so that no vector
-  /// is returned by value across the instruction sets the loop is compiled for).
+  /// @brief Whether any of W lanes breaks (the SIMD bond loop's test).
   template <class T, std::size_t W>
   bool breaks_any(const T& D, const T& fn, const T& fs) const {
-    const T tau = shear_strength * D;  // breaks' criteria, written out: no vector returned
-    const auto broke = (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
+    decltype(fn <= D) broke;  // the lanes' mask type
+    breaks(D, fn, fs, broke);
     bool any = false;
     for (std::size_t i = 0; i < W; ++i) any |= broke[i] != 0;
     return any;
@@ -187,7 +188,9 @@ struct timoshenko_beam {
   /// @brief True when the bond breaks (section 2.2), compared as forces (sigma_c D, tau_c D) so
   /// that the intact case costs no division.
   bool fails(const state_type& s, const force& f) const {
-    return breaks<double>(s.diameter, f.fn, f.fs);
+    bool broke;
+    breaks(double{s.diameter}, f.fn, f.fs, broke);
+    return broke;
   }
 
   std::optional<crack> check_failure(const state_type& s, const force& f) const {
