@@ -62,7 +62,8 @@ template <class A, class B>
 bool same_bond_history(const A& x, const B& y) {
   if (x.st.bonds.size() != y.st.bonds.size()) return false;
   for (std::size_t k = 0; k < x.st.bonds.size(); ++k) {
-    const auto &p = x.st.bonds[k], &q = y.st.bonds[k];
+    const auto& p = x.st.bonds[k];
+    const auto& q = y.st.bonds[k];
     if (p.a != q.a || p.b != q.b || p.s.fs != q.s.fs || p.s.m != q.s.m) return false;
   }
   return true;
@@ -196,8 +197,7 @@ TEST_CASE("the SIMD loops on AVX2 give the same run as on the build's own lanes"
   }
 }
 
-TEST_CASE(
-    "the skin check swept by the one-pass threads is the full sweep's, and restore drops it") {
+TEST_CASE("the skin check swept after the integrator is the full sweep's, and restore drops it") {
   // After a one-pass step, its threads' largest move since the rebuild (scratch::drift) stands
   // in for the next step's sweep in needs_rebuild: it must be the same number, and must not
   // outlive a restore that moves the particles back.
@@ -212,6 +212,16 @@ TEST_CASE(
   CHECK(two.work.drift.rebuilds == st.rebuilds);
   CHECK(two.work.drift.d2 == sweep);
   CHECK(sweep > 0);
+  // The phased schedule (one thread) sweeps right after its integrator, as the AVX2 loop may:
+  // the same number again.
+  auto one = compressed_specimen(1, true);
+  rockdem::run(one, 40);
+  REQUIRE(one.work.one_pass_steps == 0);
+  REQUIRE(one.st.particles == st.particles);
+  CHECK(one.work.drift.step == st.step);
+  CHECK(one.work.drift.d2 == sweep);
+  CHECK(rockdem::detail::max_drift2(st.particles.x.data(), st.x_at_rebuild.data(), 0,
+                                    st.particles.size(), true) == sweep);
   // A state of the same step and rebuild count with other positions: the swept move must go.
   auto other = compressed_specimen(2, true);
   other.st.walls[1].velocity *= 3.0;

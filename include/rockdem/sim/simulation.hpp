@@ -123,8 +123,8 @@ struct scratch {
     std::size_t size = 0, n = 0, bonds = ~std::size_t{0}, contacts = ~std::size_t{0};
     std::uint64_t rebuilds = ~std::uint64_t{0}, step = ~std::uint64_t{0};
   } reach;
-  /// The largest squared move of a particle since the last rebuild, found by the one-pass
-  /// step's threads right after they integrated their particles: the next step's skin check
+  /// The largest squared move of a particle since the last rebuild, found by the step right
+  /// after the integrator moved the particles (each thread its own): the next step's skin check
   /// (needs_rebuild) then skips its own pass. Keyed by the rebuild count and the step it holds
   /// for; `restore` clears it. Code that moves particles between steps by hand must clear it too
   /// (`sim.work.drift = {}`).

@@ -114,9 +114,49 @@ void rebuild_neighbors(simulation<M>& sim) {
 
 namespace detail {
 
-/// @brief The largest |x[i] - x0[i]|^2 over [b, e) (a maximum: exact, in any order).
+/// @brief Whether the step runs the AVX2 copies of its SIMD loops (bond_loop.inl,
+/// integrate/leapfrog_group.inl).
+inline bool use_avx2_lanes(const settings& config) {
+#if defined(ROCKDEM_AVX2_COPIES)
+  return config.wide_lanes && processor_has_avx2();
+#else
+  (void)config;
+  return false;
+#endif
+}
+
+#if defined(ROCKDEM_AVX2_COPIES)
+/// @brief max_drift2 on AVX2, four particles at a time: two pairs a register, their squares
+/// summed by one horizontal add (dx^2 + dy^2, the same numbers), the largest kept lane by lane.
+[[gnu::target("avx2")]] inline double max_drift2_avx2(const vec2* __restrict x,
+                                                      const vec2* __restrict x0, std::size_t b,
+                                                      std::size_t e) {
+  const double* p = x->data();
+  const double* q = x0->data();
+  __m256d m = _mm256_setzero_pd();
+  std::size_t i = b;
+  for (; i + 4 <= e; i += 4) {
+    const __m256d d0 = _mm256_sub_pd(_mm256_loadu_pd(p + 2 * i), _mm256_loadu_pd(q + 2 * i));
+    const __m256d d1 =
+        _mm256_sub_pd(_mm256_loadu_pd(p + 2 * i + 4), _mm256_loadu_pd(q + 2 * i + 4));
+    const __m256d s = _mm256_hadd_pd(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1));
+    m = _mm256_max_pd(s, m);  // s where s > m; m where s is NaN, as the scalar loop
+  }
+  alignas(32) double lane[4];
+  _mm256_store_pd(lane, m);
+  double d2 = std::max(std::max(lane[0], lane[1]), std::max(lane[2], lane[3]));
+  for (; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
+  return d2;
+}
+#endif
+
+/// @brief The largest |x[i] - x0[i]|^2 over [b, e) (a maximum: exact, in any order). `wide`:
+/// the AVX2 loop may run (the caller has checked the processor: settings::wide_lanes).
 inline double max_drift2(const vec2* __restrict x, const vec2* __restrict x0, std::size_t b,
-                         std::size_t e) {
+                         std::size_t e, [[maybe_unused]] bool wide = false) {
+#if defined(ROCKDEM_AVX2_COPIES)
+  if (wide) return max_drift2_avx2(x, x0, b, e);
+#endif
   double d2 = 0;
   std::size_t i = b;
 #if defined(__GNUC__)
@@ -140,7 +180,7 @@ inline double max_drift2(const vec2* __restrict x, const vec2* __restrict x0, st
 /// @brief True when some pair may have come within contact since the last rebuild: a particle
 /// moved more than half the skin, or a particle and a platen together moved more than the skin.
 /// The particles' sweep runs on the simulation's threads (a maximum: the same for any count);
-/// after a one-pass step its threads have already swept (scratch::drift).
+/// after a step the integrator's threads have already swept (scratch::drift).
 template <class M>
 bool needs_rebuild(simulation<M>& sim) {
   if constexpr (!M::has_contacts) {
@@ -153,10 +193,11 @@ bool needs_rebuild(simulation<M>& sim) {
       const vec2* x = st.particles.x.data();
       const vec2* x0 = st.x_at_rebuild.data();
       parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
+      const bool wide = detail::use_avx2_lanes(sim.config);
       std::array<double, parallel::max_blocks> part{};
       parallel::for_each_block(pool, st.particles.size(),
                                [&](std::size_t k, std::size_t b, std::size_t e) {
-                                 part[k] = detail::max_drift2(x, x0, b, e);
+                                 part[k] = detail::max_drift2(x, x0, b, e, wide);
                                });
       d2max = *std::max_element(part.begin(), part.end());
     }
@@ -289,17 +330,6 @@ template <bool Rot, bool Implicit, class T>
 namespace rockdem {
 
 namespace detail {
-
-/// @brief Whether the step runs the AVX2 copies of its SIMD loops (bond_loop.inl,
-/// integrate/leapfrog_group.inl).
-inline bool use_avx2_lanes(const settings& config) {
-#if defined(ROCKDEM_AVX2_COPIES)
-  return config.wide_lanes && processor_has_avx2();
-#else
-  (void)config;
-  return false;
-#endif
-}
 
 /// @brief The bond kernel on bonds [first, last): eq 1-3 for every intact bond, breakage
 /// (section 2.2) in the step where the strength is reached, the bond's loads and dashpots
@@ -820,10 +850,18 @@ integrate::update_report advance_all(simulation<M>& sim) {
   if constexpr (range_integrator<I, decltype(p), decltype(l)>) {
     parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
     std::array<integrate::update_report, parallel::max_blocks> part{};
+    [[maybe_unused]] std::array<double, parallel::max_blocks> drift{};
     const std::size_t parts =
         parallel::for_each_block(pool, p.size(), [&](std::size_t k, std::size_t b, std::size_t e) {
           part[k] = advance_range<I>(sim.config, p, l, sim.dt, alpha, b, e);
+          // The next step's skin check, while these positions are in cache (one_pass_step).
+          if constexpr (M::has_contacts)
+            drift[k] = max_drift2(p.x.data(), sim.st.x_at_rebuild.data(), b, e,
+                                  use_avx2_lanes(sim.config));
         });
+    if constexpr (M::has_contacts)
+      sim.work.drift = {*std::max_element(drift.begin(), drift.begin() + parts), sim.st.rebuilds,
+                        sim.st.step + 1};
     integrate::update_report rep = part[0];
     for (std::size_t k = 1; k < parts; ++k) {
       const auto& q = part[k];
@@ -967,7 +1005,8 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
         }
         // The next step's skin check, while these positions are in cache.
         if constexpr (M::has_contacts)
-          drift_part[t] = max_drift2(p.x.data(), st.x_at_rebuild.data(), lo, hi);
+          drift_part[t] =
+              max_drift2(p.x.data(), st.x_at_rebuild.data(), lo, hi, use_avx2_lanes(sim.config));
         busy[t] = std::chrono::duration<double, std::nano>(clock::now() - t0 - waited).count();
       } catch (...) {
         failed.store(true, std::memory_order_relaxed);
