@@ -231,6 +231,9 @@ TEST_CASE("the skin check swept after the integrator is the full sweep's, and re
   REQUIRE(!(other.st.particles == st.particles));
   rockdem::restore(two, rockdem::snapshot(other));
   CHECK(two.work.drift.step != two.st.step);
+  // Nor the chunk offsets found for the other lists (prepare_chunks keeps them a step later).
+  CHECK(!two.work.bond_at_key.holds_for({two.work.bond_at_key.n, two.work.bond_at_key.size,
+                                         two.st.bonds.size(), two.st.rebuilds, two.st.step}));
   // And a run restored to its start takes the same steps again, bit for bit.
   rockdem::restore(two, before);
   auto again = compressed_specimen(2, true);

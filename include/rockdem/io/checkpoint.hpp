@@ -513,7 +513,7 @@ void save_checkpoint(const std::filesystem::path& path, const simulation<M>& sim
 template <class M>
 void load_checkpoint(const std::filesystem::path& path, simulation<M>& sim) {
   sim.st = deserialize<M>(read_file(path), path.string());
-  sim.work.drift = {};  // new positions: the next skin check sweeps them
+  sim.work.forget_state();  // another state: the next step examines it afresh
 }
 
 // --- run checkpoints: named, versioned sections
@@ -766,7 +766,7 @@ template <class M>
 void load_simulation(const run_checkpoint& c, simulation<M>& sim) {
   saved_simulation<M> s = read_simulation<M>(c);
   sim.st = std::move(s.st);
-  sim.work.drift = {};  // new positions: the next skin check sweeps them
+  sim.work.forget_state();  // another state: the next step examines it afresh
   sim.dt = s.dt;
   sim.skin = s.skin;
 }

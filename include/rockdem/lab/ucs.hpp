@@ -291,7 +291,7 @@ void load_compression(const io::run_checkpoint& c, compression_test<M>& t, Contr
     in.finish();
   }
   t.sim.st = std::move(sim.st);
-  t.sim.work.drift = {};  // new positions: the next skin check sweeps them
+  t.sim.work.forget_state();  // another state: the next step examines it afresh
   t.sim.dt = sim.dt;
   t.sim.skin = sim.skin;
   t.rig = std::move(rig);

@@ -163,7 +163,7 @@ state<M> snapshot(const simulation<M>& sim) {
 template <class M>
 void restore(simulation<M>& sim, const state<M>& s) {
   sim.st = s;
-  sim.work.drift = {};  // the positions changed: the next skin check sweeps them
+  sim.work.forget_state();  // another state: the next step examines it afresh
 }
 
 }  // namespace rockdem

@@ -102,6 +102,19 @@ struct scratch {
   // Threads and the chunk plan (sim/parallel.hpp).
   parallel::pool_handle pool;
   std::vector<std::size_t> bond_at, contact_at;  ///< first bond / contact of each chunk
+  /// What a list's chunk offsets (bond_at, contact_at, wall_at) were found for: the plan, the
+  /// list's length, the rebuild count and the step. The next step keeps them without reading
+  /// the list (prepare_chunks): with several threads, reading records that another core has
+  /// just written costs that core a miss when it writes them again.
+  struct offsets_key {
+    std::size_t n = 0, size = 0, length = ~std::size_t{0};
+    std::uint64_t rebuilds = ~std::uint64_t{0}, step = ~std::uint64_t{0};
+    /// @brief Whether offsets found for `*this` still hold for `now` (a step later at most).
+    bool holds_for(const offsets_key& now) const {
+      return n == now.n && size == now.size && length == now.length && rebuilds == now.rebuilds &&
+             (step == now.step || step + 1 == now.step);
+    }
+  } bond_at_key, contact_at_key, wall_at_key;
   std::vector<std::vector<bond::crack>> chunk_cracks;
   std::vector<std::vector<std::size_t>> deferred_bonds, deferred_contacts;
   /// Measured time of each chunk's loads in the step's last passes, ns (smoothed), with more
@@ -126,12 +139,22 @@ struct scratch {
   /// The largest squared move of a particle since the last rebuild, found by the step right
   /// after the integrator moved the particles (each thread its own): the next step's skin check
   /// (needs_rebuild) then skips its own pass. Keyed by the rebuild count and the step it holds
-  /// for; `restore` clears it. Code that moves particles between steps by hand must clear it too
-  /// (`sim.work.drift = {}`).
+  /// for; `restore` clears it (forget_state). Code that moves particles between steps by hand
+  /// must clear it too (`sim.work.drift = {}`).
   struct drift_check {
     double d2 = 0;
     std::uint64_t rebuilds = ~std::uint64_t{0}, step = ~std::uint64_t{0};
   } drift;
+
+  /// @brief Forget what was found about the state's lists and positions (the order check, the
+  /// pairs' reach, the chunk offsets, the swept move): for a state put in place from elsewhere
+  /// (restore, the checkpoint loaders), which the next step then examines afresh.
+  void forget_state() {
+    checked_step = ~std::uint64_t{0};
+    reach = {};
+    bond_at_key = contact_at_key = wall_at_key = {};
+    drift = {};
+  }
 };
 
 /// @brief The laws of a scene, as values.

@@ -541,7 +541,8 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
 /// @brief Size the wall contacts' reaction scratch for this step.
 template <class M>
 void prepare_wall_scratch(simulation<M>& sim) {
-  sim.work.wall.assign(sim.st.wall_contacts.size(), {});
+  // Every slot is written by wall_range before wall_reactions reads it (touching first).
+  sim.work.wall.resize(sim.st.wall_contacts.size());
 }
 
 }  // namespace detail
@@ -669,11 +670,23 @@ parallel::chunk_plan prepare_chunks(simulation<M>& sim) {
   auto& w = sim.work;
   ensure_pair_order(sim);
   const parallel::chunk_plan plan = parallel::plan_chunks(st.particles.size(), sim.chunk);
-  if constexpr (Bonds && M::has_bonds) chunk_offsets(st.bonds, plan, w.bond_at);
-  if constexpr (Contacts && M::has_contacts) chunk_offsets(st.contacts, plan, w.contact_at);
+  // A list is only changed by a rebuild or by the bonds broken in a step, which change its
+  // length (ensure_pair_order's rule): offsets found at this step or the last one still hold.
+  using key = typename scratch<M>::offsets_key;
+  auto refresh = [&](key& k, std::size_t length, auto&& find) {
+    const key now{plan.n, plan.size, length, st.rebuilds, st.step};
+    if (!k.holds_for(now)) find();
+    k = now;
+  };
+  if constexpr (Bonds && M::has_bonds)
+    refresh(w.bond_at_key, st.bonds.size(), [&] { chunk_offsets(st.bonds, plan, w.bond_at); });
+  if constexpr (Contacts && M::has_contacts)
+    refresh(w.contact_at_key, st.contacts.size(),
+            [&] { chunk_offsets(st.contacts, plan, w.contact_at); });
   if constexpr (Walls && M::has_contacts) {
     prepare_wall_scratch(sim);
-    wall_chunk_offsets(st.wall_contacts, st.walls.size(), plan, w.wall_at);
+    refresh(w.wall_at_key, st.wall_contacts.size(),
+            [&] { wall_chunk_offsets(st.wall_contacts, st.walls.size(), plan, w.wall_at); });
   }
   w.chunk_cracks.resize(plan.count);
   w.deferred_bonds.resize(plan.count);
