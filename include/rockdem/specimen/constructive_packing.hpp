@@ -218,7 +218,9 @@ struct domain {
   double width = 0.0, height = 0.0;  // bounding box [0, width] x [0, height]
   vec2 centre{0.0, 0.0};
   double radius = 0.0;
-  std::array<vec2, 4> n{};  // inward normals: bottom, right, top, left
+  // Inward normals: bottom, right, top, left (zero for a round domain; Eigen leaves a
+  // default-constructed vector uninitialised).
+  std::array<vec2, 4> n{vec2::Zero(), vec2::Zero(), vec2::Zero(), vec2::Zero()};
   std::array<double, 4> d{};
   std::size_t walls = 0;
   double area = 0.0;
