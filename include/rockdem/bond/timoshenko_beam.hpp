@@ -164,16 +164,6 @@ struct timoshenko_beam {
     const T tau = shear_strength * D;
     broke = (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
   }
-  /// @brief Whether any of W lanes breaks (the SIMD bond loop's test).
-  template <class T, std::size_t W>
-  bool breaks_any(const T& D, const T& fn, const T& fs) const {
-    decltype(fn <= D) broke;  // the lanes' mask type
-    breaks(D, fn, fs, broke);
-    bool any = false;
-    for (std::size_t i = 0; i < W; ++i) any |= broke[i] != 0;
-    return any;
-  }
-
   /// @brief One step of eq 1-3: the normal force from the total stretch, the shear force and the
   /// moment from this step's relative motion.
   force update(state_type& s, const kinematics& k, double dt) const {

@@ -67,12 +67,29 @@ template <std::size_t... I>
   return bond_vec{v[idx[I]]...};
 }
 
+/// @brief A lane mask (all ones where a comparison holds) of bond_vec.
+using bond_mask = decltype(bond_vec{} <= bond_vec{});
+
+/// @brief Whether any lane of the mask is set: one vptest (AVX) or movmskpd (SSE2) and a branch,
+/// instead of extracting and or-ing the lanes.
+[[gnu::always_inline]] inline bool any_lane(const bond_mask& m) {
+#if ROCKDEM_BOND_LANES == 4
+  return !_mm256_testz_si256(__m256i(m), __m256i(m));
+#elif ROCKDEM_BOND_LANES == 2 && defined(__SSE2__)
+  return _mm_movemask_pd(__m128d(m)) != 0;
+#else
+  bool any = false;
+  for (std::size_t i = 0; i < bond_lanes; ++i) any |= m[i] != 0;
+  return any;
+#endif
+}
+
 /// @brief A law whose step the SIMD group can run: eq 1-3 and the criteria on lanes.
 template <class Law>
 concept lane_law = requires(const Law& law, bond_vec v) {
   Law::template gather<bond_vec, bond_lanes>;
   law.template springs<bond_vec>(v, v, v, v, v, v, v, v, 0.0, v);
-  { law.template breaks_any<bond_vec, bond_lanes>(v, v, v) } -> std::same_as<bool>;
+  law.template breaks<bond_vec>(v, v, v, std::declval<bond_mask&>());
 };
 
 /// @brief Add the W bonds' terms to their particles in list order, one load at a time: a force
@@ -232,7 +249,9 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
   Law::template gather<T, W>(s, l);
   T fn;
   law.template springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, d, vs, dw, dt, fn);
-  if (law.template breaks_any<T, W>(l.diameter, fn, l.fs)) [[unlikely]]
+  bond_mask broke;
+  law.template breaks<T>(l.diameter, fn, l.fs, broke);
+  if (any_lane(broke)) [[unlikely]]
     return false;
   Law::template store<T, W>(s, l.fs, l.m);
   T cn{}, cs{};
