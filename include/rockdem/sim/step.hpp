@@ -998,8 +998,17 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
           return ok;
         };
         const std::size_t c0 = first[t], c1 = first[t + 1];
+        // A run's first chunk (of a colour k > 0) needs the run before's last chunk of colour
+        // k - 1, which comes at the end of that run's sweep: it goes last in this run's sweep of
+        // colour k, the others in index order (the order of one colour's chunks, which write
+        // disjoint particles, changes nothing).
         for (std::size_t color = 0; color < colors; ++color) {
-          for (std::size_t c = c0 + (color + colors - c0 % colors) % colors; c < c1; c += colors) {
+          const std::size_t lowest = c0 + (color + colors - c0 % colors) % colors;
+          if (lowest >= c1) continue;
+          const std::size_t count = (c1 - 1 - lowest) / colors + 1;
+          const std::size_t skip = (color > 0 && lowest == c0 && c0 > 0 && count > 1);
+          for (std::size_t i = 0; i < count; ++i) {
+            const std::size_t c = lowest + colors * ((i + skip) % count);
             if (color > 0) {
               if (c == c0 && c > 0 && !wait(c - 1)) return;
               if (c + reach >= c1 && c + reach < plan.count && !wait(c + reach)) return;
