@@ -221,8 +221,9 @@ template <bool Rot>
     for (std::size_t k = 0; k < W; ++k) aw[k] = std::abs(w[k]);
     move_r += dt * aw * r;
   }
-  if (!all_within(move_r, rep.max_relative_move * r)) [[unlikely]]
+  if (!all_within(move_r, rep.max_relative_move * r)) [[unlikely]] {
     for (std::size_t k = 0; k < W; ++k) report_move(rep, i + k, move_r[k], r[k]);
+  }
 }
 
 /// @brief The implicit groups over particles [first, last): returns where the whole groups end
