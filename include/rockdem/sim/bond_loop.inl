@@ -254,6 +254,15 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
   if (any_lane(broke)) [[unlikely]]
     return false;
   Law::template store<T, W>(s, l.fs, l.m);
+  // The scatter reads the indices again from the records. Kept from the gathers, they and their
+  // scaled copies are spilled to the stack and read back; the empty asm makes the compiler
+  // forget that it has them (2% of the paper's step on one thread, the same bits).
+  const Rec* gr = g;
+  asm("" : "+r"(gr));
+  for (std::size_t i = 0; i < W; ++i) {
+    a[i] = gr[i].a;
+    b[i] = gr[i].b;
+  }
   T cn{}, cs{};
   if constexpr (Viscous)
     for (std::size_t i = 0; i < W; ++i) cn[i] = g[i].c.cn, cs[i] = g[i].c.cs;
