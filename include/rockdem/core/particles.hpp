@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <vector>
 
 namespace rockdem {
@@ -73,10 +74,15 @@ struct loads {
   }
   /// @brief Clear the loads of particles [begin, end).
   void zero(std::size_t begin, std::size_t end) {
-    const auto b = static_cast<std::ptrdiff_t>(begin), e = static_cast<std::ptrdiff_t>(end);
-    std::fill(f.begin() + b, f.begin() + e, vec2::Zero());
-    if constexpr (Rotational) std::fill(torque.begin() + b, torque.begin() + e, 0.0);
-    if constexpr (Implicit) std::fill(block.begin() + b, block.begin() + e, damping_block{});
+    // memset: all bits zero is +0.0 in IEEE doubles and floats, and the library's memset
+    // stores whole vector registers where std::fill of Eigen pairs and of 24-byte blocks stores
+    // 16 bytes at a time.
+    if (end <= begin) return;
+    const std::size_t n = end - begin;
+    std::memset(static_cast<void*>(f.data() + begin), 0, n * sizeof(vec2));
+    if constexpr (Rotational) std::memset(torque.data() + begin, 0, n * sizeof(double));
+    if constexpr (Implicit)
+      std::memset(static_cast<void*>(block.data() + begin), 0, n * sizeof(damping_block));
   }
 
   /// @brief Apply a generalized force s * (g_t, g_r) to particle i.

@@ -68,7 +68,8 @@ memory_report memory_of(const simulation<M>& sim) {
               capacity_bytes(w.broken) + capacity_bytes(w.wall) + capacity_bytes(w.wall_at) +
               capacity_bytes(w.bond_at) + capacity_bytes(w.contact_at) +
               nested_bytes(w.chunk_cracks) + nested_bytes(w.deferred_bonds) +
-              nested_bytes(w.deferred_contacts) + capacity_bytes(w.chunk_ns) + w.stamps.bytes();
+              nested_bytes(w.deferred_contacts) + capacity_bytes(w.chunk_ns) + w.stamps.bytes() +
+              capacity_bytes(w.gaps.gap);
   if constexpr (requires { st.log.cracks; }) m.cracks = capacity_bytes(st.log.cracks);
   return m;
 }

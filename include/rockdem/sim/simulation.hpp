@@ -145,15 +145,33 @@ struct scratch {
     double d2 = 0;
     std::uint64_t rebuilds = ~std::uint64_t{0}, step = ~std::uint64_t{0};
   } drift;
+  /// The candidate contacts' clearance at the last rebuild, one byte each in the list's order:
+  /// gap = d - (ra + rb) in whole units of `unit` (skin / 254, rounded down), 0 for a pair that
+  /// touched then or whose history was not at rest. No pair comes closer than its gap minus
+  /// twice the largest move of a particle since the rebuild (`moved`, the largest over every
+  /// pass so far), so a pair with gap > 2 moved cannot touch and its history is still at rest:
+  /// the contact pass skips it without reading its record (contact_range). Valid while
+  /// `rebuilds` is the state's rebuild count and the list keeps its length.
+  struct gap_filter {
+    std::vector<std::uint8_t> gap;
+    double unit = 0;           ///< m per gap unit
+    double moved = 0;          ///< largest move since the rebuild over the passes so far, m
+    std::uint8_t limit = 255;  ///< this pass tests the pairs with gap <= limit
+    std::uint64_t rebuilds = ~std::uint64_t{0};
+    bool valid(std::size_t candidates, std::uint64_t rebuild_count) const {
+      return rebuilds == rebuild_count && gap.size() == candidates;
+    }
+  } gaps;
 
   /// @brief Forget what was found about the state's lists and positions (the order check, the
-  /// pairs' reach, the chunk offsets, the swept move): for a state put in place from elsewhere
-  /// (restore, the checkpoint loaders), which the next step then examines afresh.
+  /// pairs' reach, the chunk offsets, the swept move, the contact gaps): for a state put in place
+  /// from elsewhere (restore, the checkpoint loaders), which the next step then examines afresh.
   void forget_state() {
     checked_step = ~std::uint64_t{0};
     reach = {};
     bond_at_key = contact_at_key = wall_at_key = {};
     drift = {};
+    gaps.rebuilds = ~std::uint64_t{0};
   }
 };
 

@@ -10,11 +10,14 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -58,6 +61,41 @@ inline double pair_mass_of(const particle_store<M::rotational>& p, index_t a, in
 
 }  // namespace detail
 
+namespace detail {
+
+/// @brief The candidates' gaps at the positions of a rebuild (scratch::gap_filter), rounded
+/// down with a margin far above the rounding of d; 0 (always tested) for a pair that touches or
+/// whose history is not the law's rest state bit for bit. The swept move is 0 there.
+template <class M>
+void find_contact_gaps(simulation<M>& sim) {
+  auto& st = sim.st;
+  auto& f = sim.work.gaps;
+  const vec2* const x = st.particles.x.data();
+  const double* const r = st.particles.r.data();
+  f.gap.resize(st.contacts.size());
+  f.unit = sim.skin / 254.0;
+  f.moved = 0;
+  f.rebuilds = st.rebuilds;
+  for (std::size_t k = 0; k < st.contacts.size(); ++k) {
+    const auto& c = st.contacts[k];
+    std::uint8_t g = 0;
+    const double d2 = (x[c.b] - x[c.a]).squaredNorm(), reach = r[c.a] + r[c.b];
+    if (f.unit > 0 && d2 >= reach * reach) {
+      auto rest = c.s;
+      sim.law.contact.reset(rest);
+      if (std::memcmp(static_cast<const void*>(&rest), static_cast<const void*>(&c.s),
+                      sizeof rest) == 0) {
+        const double u = (std::sqrt(d2) - reach) / f.unit * (1.0 - 1e-9) - 1e-6;
+        g = u >= 255.0 ? std::uint8_t{255} : u >= 1.0 ? static_cast<std::uint8_t>(u) : 0;
+      }
+    }
+    f.gap[k] = g;
+  }
+  sim.work.drift = {0.0, st.rebuilds, st.step};
+}
+
+}  // namespace detail
+
 /// @brief Rebuild the candidate contact and wall-contact lists, keeping the history of pairs
 /// that stay candidates (merge of two sorted lists).
 template <class M>
@@ -86,6 +124,7 @@ void rebuild_neighbors(simulation<M>& sim) {
         next.push_back({a, b, sim.law.contact.make_state(p.r[a], p.r[b])});
     }
     st.contacts = std::move(next);
+    detail::find_contact_gaps(sim);
 
     std::vector<wall_contact_record<M>> wnext;
     std::size_t q = 0;
@@ -187,7 +226,7 @@ bool needs_rebuild(simulation<M>& sim) {
     return false;
   } else {
     const auto& st = sim.st;
-    const auto& drift = sim.work.drift;
+    const auto drift = sim.work.drift;
     double d2max = drift.d2;
     if (drift.step != st.step || drift.rebuilds != st.rebuilds) {
       const vec2* x = st.particles.x.data();
@@ -200,6 +239,7 @@ bool needs_rebuild(simulation<M>& sim) {
                                  part[k] = detail::max_drift2(x, x0, b, e, wide);
                                });
       d2max = *std::max_element(part.begin(), part.end());
+      sim.work.drift = {d2max, st.rebuilds, st.step};  // this step's passes read it too
     }
     const double dmax = std::sqrt(d2max);
     double wmax = 0;
@@ -415,12 +455,33 @@ void drop_broken_bonds(simulation<M>& sim) {
     std::erase_if(st.bonds, [](const bond_record<M>& bd) { return bd.a == bd.b; });
     st.broken += before - st.bonds.size();
     if constexpr (M::has_contacts) {
+      // Merged into the sorted list from its end, the gap filter's bytes moving along (the new
+      // pairs touch: gap 0). A bonded pair is never a candidate, so no key is there twice.
       const auto& p = st.particles;
+      const auto key = [](const auto& c) { return neighbor::pair_key(c.a, c.b); };
+      std::vector<contact_record<M>> fresh;
+      fresh.reserve(broken.size());
       for (const auto& [a, b] : broken)
-        st.contacts.push_back({a, b, sim.law.contact.make_state(p.r[a], p.r[b])});
-      std::sort(st.contacts.begin(), st.contacts.end(), [](const auto& x, const auto& y) {
-        return neighbor::pair_key(x.a, x.b) < neighbor::pair_key(y.a, y.b);
-      });
+        fresh.push_back({a, b, sim.law.contact.make_state(p.r[a], p.r[b])});
+      std::sort(fresh.begin(), fresh.end(),
+                [&](const auto& x, const auto& y) { return key(x) < key(y); });
+      auto& gaps = sim.work.gaps;
+      const bool keep = gaps.valid(st.contacts.size(), st.rebuilds);
+      std::size_t i = st.contacts.size(), j = fresh.size(), o = i + j;
+      st.contacts.resize(o);
+      if (keep) gaps.gap.resize(o);
+      while (j > 0) {
+        --o;
+        if (i > 0 && key(st.contacts[i - 1]) > key(fresh[j - 1])) {
+          --i;
+          st.contacts[o] = st.contacts[i];
+          if (keep) gaps.gap[o] = gaps.gap[i];
+        } else {
+          --j;
+          st.contacts[o] = fresh[j];
+          if (keep) gaps.gap[o] = 0;
+        }
+      }
     }
     broken.clear();
   }
@@ -434,48 +495,92 @@ namespace detail {
 /// Pairs [first, last) of the contact list; a pair outside [lo, hi) x [lo, limit) is deferred
 /// as in bond_range.
 template <class M>
+void contact_hit(simulation<M>& sim, contact_record<M>& c, double dx, double dy, double d2,
+                 double reach) {
+  auto& p = sim.st.particles;
+  auto& w = sim.work;
+  const index_t a = c.a, b = c.b;
+  const double d = std::sqrt(d2);
+  const double delta = reach - d;
+  const vec2 n = vec2(dx, dy) / d;
+  const vec2 t = perp(n);
+  const double la = p.r[a] - 0.5 * delta, lb = p.r[b] - 0.5 * delta;
+  const vec2 dv = p.v[b] - p.v[a];
+  const double wa = p.omega(a), wb = p.omega(b);
+  const double vs = M::tangential ? dv.dot(t) - la * wa - lb * wb : 0.0;
+  const contact::force f = sim.law.contact.update(c.s, delta, vs, sim.dt);
+  w.load.add(a, 1.0, -f.fn * n - f.fs * t, -la * f.fs);
+  w.load.add(b, 1.0, f.fn * n + f.fs * t, -lb * f.fs);
+  if constexpr (M::damper::viscous) {
+    const double mij = detail::pair_mass_of<M>(p, a, b);
+    const auto& dmp = sim.law.damper;
+    detail::add_dashpot<M>(w, dmp, a, -n, 0.0, b, n, 0.0, dmp.coefficient(mij, f.kn),
+                           -p.v[a].dot(n), p.v[b].dot(n));
+    if constexpr (M::tangential)
+      detail::add_dashpot<M>(w, dmp, a, -t, -la, b, t, -lb, dmp.coefficient(mij, f.ks),
+                             -p.v[a].dot(t) - la * wa, p.v[b].dot(t) - lb * wb);
+  }
+}
+
+/// @brief Bit i set where gap[i] <= limit, for i < n <= 64: 16 bytes a compare on SSE2.
+inline std::uint64_t gap_mask(const std::uint8_t* gap, std::size_t n, std::uint8_t limit) {
+  std::uint64_t m = 0;
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  const __m128i l = _mm_set1_epi8(static_cast<char>(limit));
+  for (; i + 16 <= n; i += 16) {
+    const __m128i g = _mm_loadu_si128(reinterpret_cast<const __m128i*>(gap + i));
+    const __m128i le = _mm_cmpeq_epi8(_mm_max_epu8(g, l), l);  // max(g, l) == l: g <= l
+    m |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(le))) << i;
+  }
+#endif
+  for (; i < n; ++i) m |= static_cast<std::uint64_t>(gap[i] <= limit) << i;
+  return m;
+}
+
+/// @brief The contact pass over candidates [first, last). Most candidates do not touch: their
+/// test reads the list and the positions and radii through local pointers (a store to a
+/// contact's history cannot move them), and a touching pair goes to contact_hit.
+template <class M>
 void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
                    std::size_t hi, std::size_t limit, std::vector<std::size_t>& deferred) {
   if constexpr (M::has_contacts) {
-    auto& st = sim.st;
-    auto& p = st.particles;
-    auto& w = sim.work;
+    contact_record<M>* const cs = sim.st.contacts.data();
+    const vec2* const x = sim.st.particles.x.data();
+    const double* const r = sim.st.particles.r.data();
     const auto& law = sim.law.contact;
-    const double dt = sim.dt;
-    for (std::size_t q = first; q < last; ++q) {
-      auto& c = st.contacts[q];
+    auto test = [&](std::size_t q) {
+      contact_record<M>& c = cs[q];
       const index_t a = c.a, b = c.b;
       if (a < lo || a >= hi || b < lo || b >= limit) [[unlikely]] {
         deferred.push_back(q);
-        continue;
+        return;
       }
-      const vec2 dx = p.x[b] - p.x[a];
+      const vec2 dx = x[b] - x[a];
       const double d2 = dx.squaredNorm();
-      const double reach = p.r[a] + p.r[b];
+      const double reach = r[a] + r[b];
       if (d2 >= reach * reach) {
         law.reset(c.s);
-        continue;
+        return;
       }
-      const double d = std::sqrt(d2);
-      const double delta = reach - d;
-      const vec2 n = dx / d;
-      const vec2 t = perp(n);
-      const double la = p.r[a] - 0.5 * delta, lb = p.r[b] - 0.5 * delta;
-      const vec2 dv = p.v[b] - p.v[a];
-      const double wa = p.omega(a), wb = p.omega(b);
-      const double vs = M::tangential ? dv.dot(t) - la * wa - lb * wb : 0.0;
-      const contact::force f = law.update(c.s, delta, vs, dt);
-      w.load.add(a, 1.0, -f.fn * n - f.fs * t, -la * f.fs);
-      w.load.add(b, 1.0, f.fn * n + f.fs * t, -lb * f.fs);
-      if constexpr (M::damper::viscous) {
-        const double mij = detail::pair_mass_of<M>(p, a, b);
-        const auto& dmp = sim.law.damper;
-        detail::add_dashpot<M>(w, dmp, a, -n, 0.0, b, n, 0.0, dmp.coefficient(mij, f.kn),
-                               -p.v[a].dot(n), p.v[b].dot(n));
-        if constexpr (M::tangential)
-          detail::add_dashpot<M>(w, dmp, a, -t, -la, b, t, -lb, dmp.coefficient(mij, f.ks),
-                                 -p.v[a].dot(t) - la * wa, p.v[b].dot(t) - lb * wb);
-      }
+      contact_hit(sim, c, dx.x(), dx.y(), d2, reach);
+    };
+    const auto& f = sim.work.gaps;
+    if (f.limit == 255) {
+      for (std::size_t q = first; q < last; ++q) test(q);
+      return;
+    }
+    // Pairs the gap filter cannot rule out, 64 at a time as a bit mask (scratch::gap_filter).
+    // The records of a block are fetched first: they are scattered, so the hardware would not.
+    for (std::size_t q = first; q < last; q += 64) {
+      const std::uint64_t mask =
+          gap_mask(f.gap.data() + q, std::min<std::size_t>(64, last - q), f.limit);
+#if defined(__GNUC__)
+      for (std::uint64_t m = mask; m != 0; m &= m - 1)
+        __builtin_prefetch(cs + q + static_cast<std::size_t>(std::countr_zero(m)), 1);
+#endif
+      for (std::uint64_t m = mask; m != 0; m &= m - 1)
+        test(q + static_cast<std::size_t>(std::countr_zero(m)));
     }
   }
 }
@@ -591,7 +696,9 @@ template <class M>
 void ensure_pair_order(simulation<M>& sim) {
   auto& st = sim.st;
   // Verified at this step or the one before: the lists are as the last pass left them.
-  if (sim.work.checked_step == st.step || sim.work.checked_step + 1 == st.step) return;
+  // (~0 means never: ~0 + 1 would wrap to step 0.)
+  const std::uint64_t checked = sim.work.checked_step;
+  if (checked != ~std::uint64_t{0} && (checked == st.step || checked + 1 == st.step)) return;
   auto key_order = [](const auto& x, const auto& y) {
     return neighbor::pair_key(x.a, x.b) < neighbor::pair_key(y.a, y.b);
   };
@@ -602,14 +709,42 @@ void ensure_pair_order(simulation<M>& sim) {
       std::stable_sort(st.bonds.begin(), st.bonds.end(), key_order);
   }
   if constexpr (M::has_contacts) {
-    if (!std::is_sorted(st.contacts.begin(), st.contacts.end(), key_order))
+    if (!std::is_sorted(st.contacts.begin(), st.contacts.end(), key_order)) {
       std::stable_sort(st.contacts.begin(), st.contacts.end(), key_order);
+      sim.work.gaps.rebuilds = ~std::uint64_t{0};  // the gaps were in the old order
+    }
     auto wall_order = [](const auto& x, const auto& y) {
       return neighbor::pair_key(x.wall, x.p) < neighbor::pair_key(y.wall, y.p);
     };
     if (!std::is_sorted(st.wall_contacts.begin(), st.wall_contacts.end(), wall_order))
       std::stable_sort(st.wall_contacts.begin(), st.wall_contacts.end(), wall_order);
   }
+}
+
+/// @brief This pass's limit of the gap filter (scratch::gap_filter): the swept move of the
+/// current positions (the step's skin check found it; else one sweep here) joins the largest so
+/// far, and pairs with gap > 2 moved are skipped. Without valid gaps every pair is tested.
+template <class M>
+void prepare_contact_gaps(simulation<M>& sim) {
+  auto& st = sim.st;
+  auto& w = sim.work;
+  auto& f = w.gaps;
+  f.limit = 255;
+  if (!f.valid(st.contacts.size(), st.rebuilds)) return;
+  if (w.drift.step != st.step || w.drift.rebuilds != st.rebuilds) {
+    const bool wide = use_avx2_lanes(sim.config);
+    w.drift = {
+        max_drift2(st.particles.x.data(), st.x_at_rebuild.data(), 0, st.particles.size(), wide),
+        st.rebuilds, st.step};
+  }
+  const double d2 = w.drift.d2;
+  if (!(d2 <= std::numeric_limits<double>::max())) {  // NaN or inf: the step will say so
+    f.rebuilds = ~std::uint64_t{0};
+    return;
+  }
+  f.moved = std::max(f.moved, std::sqrt(d2));
+  const double t = 2.0 * f.moved / f.unit * (1.0 + 1e-9) + 1e-6;
+  f.limit = t < 255.0 ? static_cast<std::uint8_t>(t) : std::uint8_t{255};
 }
 
 /// @brief First element of each chunk in a list sorted by a. The offsets of the last step are
@@ -680,9 +815,11 @@ parallel::chunk_plan prepare_chunks(simulation<M>& sim) {
   };
   if constexpr (Bonds && M::has_bonds)
     refresh(w.bond_at_key, st.bonds.size(), [&] { chunk_offsets(st.bonds, plan, w.bond_at); });
-  if constexpr (Contacts && M::has_contacts)
+  if constexpr (Contacts && M::has_contacts) {
     refresh(w.contact_at_key, st.contacts.size(),
             [&] { chunk_offsets(st.contacts, plan, w.contact_at); });
+    prepare_contact_gaps(sim);
+  }
   if constexpr (Walls && M::has_contacts) {
     prepare_wall_scratch(sim);
     refresh(w.wall_at_key, st.wall_contacts.size(),
