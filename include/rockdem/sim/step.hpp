@@ -571,15 +571,10 @@ void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std:
       return;
     }
     // Pairs the gap filter cannot rule out, 64 at a time as a bit mask (scratch::gap_filter).
-    // The records of a block are fetched first: they are scattered, so the hardware would not.
     for (std::size_t q = first; q < last; q += 64) {
-      const std::uint64_t mask =
-          gap_mask(f.gap.data() + q, std::min<std::size_t>(64, last - q), f.limit);
-#if defined(__GNUC__)
-      for (std::uint64_t m = mask; m != 0; m &= m - 1)
-        __builtin_prefetch(cs + q + static_cast<std::size_t>(std::countr_zero(m)), 1);
-#endif
-      for (std::uint64_t m = mask; m != 0; m &= m - 1)
+      for (std::uint64_t m = gap_mask(f.gap.data() + q, std::min<std::size_t>(64, last - q),
+                                      f.limit);
+           m != 0; m &= m - 1)
         test(q + static_cast<std::size_t>(std::countr_zero(m)));
     }
   }
