@@ -489,41 +489,10 @@ void drop_broken_bonds(simulation<M>& sim) {
 
 namespace detail {
 
-/// @brief The contact pass: every candidate pair that overlaps gets the contact law (eq 16-17,
-/// 20-21, 24) and its dashpots (eq 22-23). The contact point sits on the overlap's midline, at
-/// la = ra - delta/2 from a and lb = rb - delta/2 from b, so la + lb = d (objective).
-/// Pairs [first, last) of the contact list; a pair outside [lo, hi) x [lo, limit) is deferred
-/// as in bond_range.
-template <class M>
-void contact_hit(simulation<M>& sim, contact_record<M>& c, double dx, double dy, double d2,
-                 double reach) {
-  auto& p = sim.st.particles;
-  auto& w = sim.work;
-  const index_t a = c.a, b = c.b;
-  const double d = std::sqrt(d2);
-  const double delta = reach - d;
-  const vec2 n = vec2(dx, dy) / d;
-  const vec2 t = perp(n);
-  const double la = p.r[a] - 0.5 * delta, lb = p.r[b] - 0.5 * delta;
-  const vec2 dv = p.v[b] - p.v[a];
-  const double wa = p.omega(a), wb = p.omega(b);
-  const double vs = M::tangential ? dv.dot(t) - la * wa - lb * wb : 0.0;
-  const contact::force f = sim.law.contact.update(c.s, delta, vs, sim.dt);
-  w.load.add(a, 1.0, -f.fn * n - f.fs * t, -la * f.fs);
-  w.load.add(b, 1.0, f.fn * n + f.fs * t, -lb * f.fs);
-  if constexpr (M::damper::viscous) {
-    const double mij = detail::pair_mass_of<M>(p, a, b);
-    const auto& dmp = sim.law.damper;
-    detail::add_dashpot<M>(w, dmp, a, -n, 0.0, b, n, 0.0, dmp.coefficient(mij, f.kn),
-                           -p.v[a].dot(n), p.v[b].dot(n));
-    if constexpr (M::tangential)
-      detail::add_dashpot<M>(w, dmp, a, -t, -la, b, t, -lb, dmp.coefficient(mij, f.ks),
-                             -p.v[a].dot(t) - la * wa, p.v[b].dot(t) - lb * wb);
-  }
-}
-
-/// @brief Bit i set where gap[i] <= limit, for i < n <= 64: 16 bytes a compare on SSE2.
+/// @brief Bit i set where gap[i] <= limit, for i < n <= 64 (all n bits without gaps): 16 bytes
+/// a compare on SSE2.
 inline std::uint64_t gap_mask(const std::uint8_t* gap, std::size_t n, std::uint8_t limit) {
+  if (gap == nullptr) return n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
   std::uint64_t m = 0;
   std::size_t i = 0;
 #if defined(__SSE2__)
@@ -538,9 +507,14 @@ inline std::uint64_t gap_mask(const std::uint8_t* gap, std::size_t n, std::uint8
   return m;
 }
 
-/// @brief The contact pass over candidates [first, last). Most candidates do not touch: their
-/// test reads the list and the positions and radii through local pointers (a store to a
-/// contact's history cannot move them), and a touching pair goes to contact_hit.
+/// @brief The contact pass: every candidate pair that overlaps gets the contact law (eq 16-17,
+/// 20-21, 24) and its dashpots (eq 22-23). The contact point sits on the overlap's midline, at
+/// la = ra - delta/2 from a and lb = rb - delta/2 from b, so la + lb = d (objective).
+/// Pairs [first, last) of the contact list; a pair outside [lo, hi) x [lo, limit) is deferred
+/// as in bond_range. The pairs that the gap filter cannot rule out (scratch::gap_filter; all of
+/// them without valid gaps) are taken 64 at a time as a bit mask. Most candidates do not touch:
+/// their test reads the positions and radii through local pointers (a store to a contact's
+/// history cannot move them).
 template <class M>
 void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
                    std::size_t hi, std::size_t limit, std::vector<std::size_t>& deferred) {
@@ -549,33 +523,49 @@ void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std:
     const vec2* const x = sim.st.particles.x.data();
     const double* const r = sim.st.particles.r.data();
     const auto& law = sim.law.contact;
-    auto test = [&](std::size_t q) {
-      contact_record<M>& c = cs[q];
-      const index_t a = c.a, b = c.b;
-      if (a < lo || a >= hi || b < lo || b >= limit) [[unlikely]] {
-        deferred.push_back(q);
-        return;
+    const auto& gaps = sim.work.gaps;
+    const std::uint8_t* const gap = gaps.limit == 255 ? nullptr : gaps.gap.data();
+    for (std::size_t q0 = first; q0 < last; q0 += 64) {
+      for (std::uint64_t m = gap_mask(gap == nullptr ? nullptr : gap + q0,
+                                      std::min<std::size_t>(64, last - q0), gaps.limit);
+           m != 0; m &= m - 1) {
+        const std::size_t q = q0 + static_cast<std::size_t>(std::countr_zero(m));
+        contact_record<M>& c = cs[q];
+        const index_t a = c.a, b = c.b;
+        if (a < lo || a >= hi || b < lo || b >= limit) [[unlikely]] {
+          deferred.push_back(q);
+          continue;
+        }
+        const vec2 dx = x[b] - x[a];
+        const double d2 = dx.squaredNorm();
+        const double reach = r[a] + r[b];
+        if (d2 >= reach * reach) {
+          law.reset(c.s);
+          continue;
+        }
+        auto& p = sim.st.particles;
+        auto& w = sim.work;
+        const double d = std::sqrt(d2);
+        const double delta = reach - d;
+        const vec2 n = dx / d;
+        const vec2 t = perp(n);
+        const double la = r[a] - 0.5 * delta, lb = r[b] - 0.5 * delta;
+        const vec2 dv = p.v[b] - p.v[a];
+        const double wa = p.omega(a), wb = p.omega(b);
+        const double vs = M::tangential ? dv.dot(t) - la * wa - lb * wb : 0.0;
+        const contact::force f = law.update(c.s, delta, vs, sim.dt);
+        w.load.add(a, 1.0, -f.fn * n - f.fs * t, -la * f.fs);
+        w.load.add(b, 1.0, f.fn * n + f.fs * t, -lb * f.fs);
+        if constexpr (M::damper::viscous) {
+          const double mij = detail::pair_mass_of<M>(p, a, b);
+          const auto& dmp = sim.law.damper;
+          detail::add_dashpot<M>(w, dmp, a, -n, 0.0, b, n, 0.0, dmp.coefficient(mij, f.kn),
+                                 -p.v[a].dot(n), p.v[b].dot(n));
+          if constexpr (M::tangential)
+            detail::add_dashpot<M>(w, dmp, a, -t, -la, b, t, -lb, dmp.coefficient(mij, f.ks),
+                                   -p.v[a].dot(t) - la * wa, p.v[b].dot(t) - lb * wb);
+        }
       }
-      const vec2 dx = x[b] - x[a];
-      const double d2 = dx.squaredNorm();
-      const double reach = r[a] + r[b];
-      if (d2 >= reach * reach) {
-        law.reset(c.s);
-        return;
-      }
-      contact_hit(sim, c, dx.x(), dx.y(), d2, reach);
-    };
-    const auto& f = sim.work.gaps;
-    if (f.limit == 255) {
-      for (std::size_t q = first; q < last; ++q) test(q);
-      return;
-    }
-    // Pairs the gap filter cannot rule out, 64 at a time as a bit mask (scratch::gap_filter).
-    for (std::size_t q = first; q < last; q += 64) {
-      for (std::uint64_t m = gap_mask(f.gap.data() + q, std::min<std::size_t>(64, last - q),
-                                      f.limit);
-           m != 0; m &= m - 1)
-        test(q + static_cast<std::size_t>(std::countr_zero(m)));
     }
   }
 }
