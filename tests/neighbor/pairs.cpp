@@ -131,20 +131,9 @@ TEST_CASE("the engine's Verlet lists never miss a contact in a granular run") {
   using M =
       rockdem::model<rockdem::bond::none, rockdem::contact::hertz_line<rockdem::contact::coulomb>,
                      rockdem::damping::none>;
-  rockdem::specimen_input in;
-  rng g(5);
   const double s = 1.2e-3;
-  for (int j = 0; j < 10; ++j)
-    for (int i = 0; i < 10; ++i) {
-      in.x.push_back(s * (i + 0.5) + g.uniform(-5e-5, 5e-5));
-      in.y.push_back(s * (j + 0.5) + g.uniform(-5e-5, 5e-5));
-      in.r.push_back(g.uniform(0.4e-3, 0.54e-3));
-    }
-  std::vector<rockdem::boundary::platen> walls(4);
-  walls[0].point = vec2(0, 0), walls[0].normal = vec2(0, 1);
-  walls[1].point = vec2(0, 10 * s), walls[1].normal = vec2(0, -1);
-  walls[2].point = vec2(0, 0), walls[2].normal = vec2(1, 0);
-  walls[3].point = vec2(10 * s, 0), walls[3].normal = vec2(-1, 0);
+  const auto in = jittered_grid(10, s, 0.4e-3, 0.54e-3, 5);
+  const auto walls = box_walls(10 * s);
   rockdem::settings cfg;
   cfg.time_step = 2e-8;
   cfg.skin = 2e-6;

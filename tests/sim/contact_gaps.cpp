@@ -80,20 +80,9 @@ TEST_CASE("the gap filter skips only pairs that cannot touch and leaves a granul
   using M =
       rockdem::model<rockdem::bond::none, rockdem::contact::hertz_line<rockdem::contact::coulomb>,
                      rockdem::damping::none>;
-  rockdem::specimen_input in;
-  rng g(11);
   const double s = 1.1e-3;
-  for (int j = 0; j < 10; ++j)
-    for (int i = 0; i < 10; ++i) {
-      in.x.push_back(s * (i + 0.5) + g.uniform(-5e-5, 5e-5));
-      in.y.push_back(s * (j + 0.5) + g.uniform(-5e-5, 5e-5));
-      in.r.push_back(g.uniform(0.45e-3, 0.54e-3));
-    }
-  std::vector<rockdem::boundary::platen> walls(4);
-  walls[0].point = vec2(0, 0), walls[0].normal = vec2(0, 1);
-  walls[1].point = vec2(0, 10 * s), walls[1].normal = vec2(0, -1);
-  walls[2].point = vec2(0, 0), walls[2].normal = vec2(1, 0);
-  walls[3].point = vec2(10 * s, 0), walls[3].normal = vec2(-1, 0);
+  const auto in = jittered_grid(10, s, 0.45e-3, 0.54e-3, 11);
+  const auto walls = box_walls(10 * s);
   rockdem::settings cfg;
   cfg.time_step = 2e-8;
   cfg.skin = 5e-5;
@@ -128,22 +117,11 @@ TEST_CASE("the gap filter through bond breakage: new contacts keep the list and 
   const double w = 0.02, h = 0.04;
   auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
                                     rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 5});
-  rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
-  double lo = INFINITY, hi = -INFINITY;
-  for (std::size_t i = 0; i < pk.r.size(); ++i) {
-    lo = std::min(lo, pk.y[i] - pk.r[i]);
-    hi = std::max(hi, pk.y[i] + pk.r[i]);
-  }
-  rockdem::boundary::platen bottom, top;
-  bottom.point = vec2(0.0, lo);
-  bottom.normal = vec2(0.0, 1.0);
-  top.point = vec2(0.0, hi);
-  top.normal = vec2(0.0, -1.0);
-  top.velocity = vec2(0.0, -2.0);
+  const rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
   rockdem::laws<M> law;
   law.bond.tensile_strength = 2e6;
   law.bond.shear_strength = 8e6;
-  auto sim = rockdem::make_simulation<M>(in, {bottom, top}, law, {});
+  auto sim = rockdem::make_simulation<M>(in, compression_platens(in, 2.0), law, {});
   auto plain = sim;
   std::size_t skipped = 0;
   bool skipped_apart = true, bounds = true;

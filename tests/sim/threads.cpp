@@ -36,25 +36,15 @@ rockdem::simulation<Model> compressed_specimen(unsigned threads, bool rows = fal
   auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
                                     rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
   if (rows) rockdem::specimen::sort_by_rows(pk);
-  rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
-  double lo = INFINITY, hi = -INFINITY;
-  for (std::size_t i = 0; i < pk.r.size(); ++i) {
-    lo = std::min(lo, pk.y[i] - pk.r[i]);
-    hi = std::max(hi, pk.y[i] + pk.r[i]);
-  }
-  rockdem::boundary::platen bottom, top;
-  bottom.point = vec2(0.0, lo);
-  bottom.normal = vec2(0.0, 1.0);
-  top.point = vec2(0.0, hi);
-  top.normal = vec2(0.0, -1.0);
-  top.velocity = vec2(0.0, -2.0);  // fast: cracks within a few hundred steps
+  const rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
   rockdem::laws<Model> law;
   law.bond.tensile_strength = 2e6;
   law.bond.shear_strength = 8e6;
   rockdem::settings cfg;
   cfg.threads = threads;
   cfg.wide_lanes = wide_lanes;
-  return rockdem::make_simulation<Model>(in, {bottom, top}, law, cfg);
+  // The top platen fast: cracks within a few hundred steps.
+  return rockdem::make_simulation<Model>(in, compression_platens(in, 2.0), law, cfg);
 }
 
 // The same bonds, in the same order, with the same spring history (fs, m).

@@ -9,6 +9,7 @@
 
 #include <rockdem/rockdem.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -89,6 +90,49 @@ inline rockdem::specimen_input triangular_lattice(int nx, int ny, double s, doub
       if (d < 1.001 * s) in.bonds.emplace_back(static_cast<index_t>(a), static_cast<index_t>(b));
     }
   return in;
+}
+
+/// @brief A granular gas's disks: a side x side grid of spacing s, each centre jittered by up to
+/// +-5e-5 m, radii uniform in [rmin, rmax), no bonds.
+inline rockdem::specimen_input jittered_grid(int side, double s, double rmin, double rmax,
+                                             std::uint64_t seed) {
+  rockdem::specimen_input in;
+  rng g(seed);
+  for (int j = 0; j < side; ++j)
+    for (int i = 0; i < side; ++i) {
+      in.x.push_back(s * (i + 0.5) + g.uniform(-5e-5, 5e-5));
+      in.y.push_back(s * (j + 0.5) + g.uniform(-5e-5, 5e-5));
+      in.r.push_back(g.uniform(rmin, rmax));
+    }
+  return in;
+}
+
+/// @brief Four platens facing into the box [0, side]^2: bottom, top, left, right.
+inline std::vector<rockdem::boundary::platen> box_walls(double side) {
+  std::vector<rockdem::boundary::platen> walls(4);
+  walls[0].point = vec2(0, 0), walls[0].normal = vec2(0, 1);
+  walls[1].point = vec2(0, side), walls[1].normal = vec2(0, -1);
+  walls[2].point = vec2(0, 0), walls[2].normal = vec2(1, 0);
+  walls[3].point = vec2(side, 0), walls[3].normal = vec2(-1, 0);
+  return walls;
+}
+
+/// @brief A bottom platen at rest and a top platen moving down at `speed`, touching the
+/// specimen's lowest and highest disk.
+inline std::vector<rockdem::boundary::platen> compression_platens(const rockdem::specimen_input& in,
+                                                                  double speed) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < in.r.size(); ++i) {
+    lo = std::min(lo, in.y[i] - in.r[i]);
+    hi = std::max(hi, in.y[i] + in.r[i]);
+  }
+  rockdem::boundary::platen bottom, top;
+  bottom.point = vec2(0.0, lo);
+  bottom.normal = vec2(0.0, 1.0);
+  top.point = vec2(0.0, hi);
+  top.normal = vec2(0.0, -1.0);
+  top.velocity = vec2(0.0, -speed);
+  return {bottom, top};
 }
 
 /// @brief Give every particle a random velocity (components uniform in [-v, v)) and, when the
