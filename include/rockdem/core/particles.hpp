@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace rockdem {
@@ -74,14 +75,17 @@ struct loads {
   }
   /// @brief Clear the loads of particles [begin, end).
   void zero(std::size_t begin, std::size_t end) {
-    // memset: all bits zero is +0.0 in IEEE doubles and floats, and the library's memset
-    // stores whole vector registers where std::fill of Eigen pairs and of 24-byte blocks stores
-    // 16 bytes at a time.
+    // memset: all bits zero is +0.0 in IEEE doubles and floats (checked below), and the
+    // library's memset stores whole vector registers where std::fill of Eigen pairs and of
+    // 24-byte blocks stores 16 bytes at a time.
+    static_assert(std::numeric_limits<double>::is_iec559 && std::numeric_limits<float>::is_iec559,
+                  "loads::zero clears doubles and floats by memset: IEEE 754 needed");
     if (end <= begin) return;
     const std::size_t n = end - begin;
     std::memset(static_cast<void*>(f.data() + begin), 0, n * sizeof(vec2));
     if constexpr (Rotational) std::memset(torque.data() + begin, 0, n * sizeof(double));
     if constexpr (Implicit)
+      // cppcheck-suppress memsetClassFloat ; IEEE 754 floats, asserted above
       std::memset(static_cast<void*>(block.data() + begin), 0, n * sizeof(damping_block));
   }
 
