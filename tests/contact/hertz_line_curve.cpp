@@ -150,6 +150,49 @@ TEST_CASE("hertz_line_curve: the root finder converges in 2 Halley steps to full
   CHECK(solve_scaled_log_term(0.0).iterations == 0);
 }
 
+TEST_CASE("hertz_line_curve: the working-range root (one double logarithm) to full precision") {
+  using rockdem::contact::detail::working_range_root;
+  // Reference: Newton in long double on s - ln s = t with t = bg - ln r, from the double result.
+  auto reference = [](double r, double bg, double s0) {
+    const long double t = static_cast<long double>(bg) - std::log(static_cast<long double>(r));
+    long double s = s0;
+    for (int k = 0; k < 60; ++k) s -= (s - std::log(s) - t) * s / (s - 1.0L);
+    return static_cast<double>(s);
+  };
+  double worst = 0;
+  std::size_t taken = 0, declined = 0;
+  for (const hertz_line_curve& c : paper_curves()) {
+    const double ag = c.alpha * c.gamma, bg = c.beta / c.gamma;
+    // From far below P* to its neighbourhood, and overlaps far past the float range of r.
+    for (double delta : log_space(1e-60, c.max_overlap(), 20001)) {
+      const double r = delta / ag;
+      const double s = working_range_root(r, bg);
+      const double t = bg - std::log(r);
+      if (s == 0.0) {
+        // Declined only outside its range (t <= 4.5 up to float rounding, or r outside floats).
+        CHECK((t < 4.5 + 1e-5 || r <= 1e-30 || r >= 1e30));
+        ++declined;
+        continue;
+      }
+      ++taken;
+      REQUIRE(t > 4.5 - 1e-5);
+      worst = std::max(worst, rel(s, reference(r, bg, s)));
+      // The same root as the general solver's, to the rounding of t.
+      CHECK(rel(s, rockdem::contact::detail::solve_scaled_log_term(t - 1.0).s) < 1e-14);
+    }
+  }
+  MESSAGE("taken " << taken << ", declined " << declined << ", worst " << worst / 2.2e-16
+                   << " eps");
+  CHECK(taken > 10000);
+  CHECK(declined > 100);
+  CHECK(worst < 8 * std::numeric_limits<double>::epsilon());
+  // Outside floats and at the edges: declined, not wrong.
+  CHECK(working_range_root(1e-40, 40.0) == 0.0);
+  CHECK(working_range_root(1e40, 140.0) == 0.0);
+  CHECK(working_range_root(std::numeric_limits<double>::quiet_NaN(), 30.0) == 0.0);
+  CHECK(working_range_root(1.0, 4.0) == 0.0);
+}
+
 TEST_CASE("hertz_line_curve: zero-force limit, P ~ delta / ln(1/delta)") {
   for (const hertz_line_curve& c : paper_curves()) {
     CAPTURE(c.gamma);

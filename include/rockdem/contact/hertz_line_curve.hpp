@@ -56,6 +56,13 @@ struct scaled_log_term_root {
 /// precision in 2 steps over d in [1e-16, 1e6] (iteration counts checked in the test). The step
 /// is kept inside a bracket (0, 1.6 (1 + d)) (s - ln s >= s (1 - 1/e) bounds the root) and falls
 /// back to bisection if it ever leaves it. `d` must be finite and >= 0.
+/// @brief The Lambert W_{-1} expansion below for the root x = s - 1 of x - log1p(x) = d,
+/// d >= 3, given L = ln(1 + d) (to 1e-3 relative; see solve_scaled_log_term).
+inline double lambert_guess(double d, double L) noexcept {
+  const double u = 1.0 / (1.0 + d);
+  return d + L + L * u * (1.0 + u * (-(L - 2.0) / 2.0 + u * (2.0 * L * L - 9.0 * L + 6.0) / 6.0));
+}
+
 inline scaled_log_term_root solve_scaled_log_term(double d) noexcept {
   double x;
   if (d < 3.0) {
@@ -65,10 +72,7 @@ inline scaled_log_term_root solve_scaled_log_term(double d) noexcept {
     // and the residual x - log1p(x) - d would be rounding noise relative to x there.
     if (q < 1e-3) return {1.0 + x, 0};
   } else {
-    const double t = 1.0 + d;
-    const double L = std::log(t);
-    const double u = 1.0 / t;
-    x = d + L + L * u * (1.0 + u * (-(L - 2.0) / 2.0 + u * (2.0 * L * L - 9.0 * L + 6.0) / 6.0));
+    x = lambert_guess(d, std::log(1.0 + d));
   }
   double lo = 0.0;
   double hi = 1.6 * (1.0 + d);
@@ -95,6 +99,33 @@ inline scaled_log_term_root solve_scaled_log_term(double d) noexcept {
     x = (xn > lo && xn < hi) ? xn : 0.5 * (lo + hi);
   }
   return {1.0 + x, n};
+}
+
+/// @brief The root s of s - ln s = t, t = bg - ln r (bg = beta / gamma, r = delta / (alpha
+/// gamma)), with one logarithm in double, where t > 4.5 and 1e-30 < r < 1e30: every contact
+/// of the paper's runs (P well below P*, d = t - 1 > 3.5). Returns 0 elsewhere, where the
+/// caller takes solve_scaled_log_term.
+///
+/// t and L = ln t come from float logarithms (glibc's logf, within an ulp: ln to about 1e-7 of
+/// its size), the Lambert guess is within 1e-3, and a first Halley step on G(s) = s - ln s - t
+/// with a float ln s leaves s within about 1e-7 of the root of this rough t. The second step
+/// takes G(s) = s - bg + ln(r / s) (the same equation, with the only double logarithm): its
+/// error is about the cube of the first's, so s is the root to the rounding of G, whose terms
+/// are of size bg (a few ulps of s, checked against long double in the test). Compared with
+/// solve_scaled_log_term on d = t - 1 (ln for d, ln for the guess, two log1p): one logarithm
+/// instead of four, half the time per contact force.
+inline double working_range_root(double r, double bg) noexcept {
+  if (!(r > 1e-30 && r < 1e30)) return 0.0;
+  const double t = bg - std::log(static_cast<float>(r));
+  if (!(t > 4.5 && t < 1e30)) return 0.0;
+  // Halley on G: G' = (s - 1)/s, G'' = 1/s^2, so ds = -2 s (s - 1) G / (2 (s - 1)^2 - G).
+  auto halley = [](double s, double G) {
+    const double w = s - 1.0;
+    return s - 2.0 * s * w * G / (2.0 * w * w - G);
+  };
+  double s = 1.0 + lambert_guess(t - 1.0, std::log(static_cast<float>(t)));
+  s = halley(s, s - std::log(static_cast<float>(s)) - t);
+  return halley(s, s - bg + std::log(r / s));
 }
 
 /// @brief Cold path of hertz_line_curve::force: delta is above the maximum overlap (or not finite).
@@ -157,13 +188,17 @@ struct hertz_line_curve {
   }
 
   /// @brief Force P(delta), N/m, the exact inverse of overlap(): 0 for delta <= 0, positive for
-  /// delta > 0 (P ~ delta / (alpha gamma ln(1/delta)) as delta -> 0, no underflow). Costs one log
-  /// plus two log1p (Halley) in the working range; see detail::solve_scaled_log_term.
+  /// delta > 0 (P ~ delta / (alpha gamma ln(1/delta)) as delta -> 0, no underflow). Costs one
+  /// logarithm and three float ones in the working range (detail::working_range_root), else one
+  /// log plus up to two log1p (detail::solve_scaled_log_term).
   /// @throws instability_error if delta > max_overlap() or delta is not finite.
   [[nodiscard]] double force(double delta) const {
     if (delta <= 0.0) return 0.0;
     const double ag = alpha * gamma;
-    double d = beta / gamma - 1.0 - std::log(delta / ag);
+    const double bg = beta / gamma;
+    if (const double s = detail::working_range_root(delta / ag, bg); s > 0.0)
+      return delta / (ag * s);
+    double d = bg - 1.0 - std::log(delta / ag);
     if (!(d >= 0.0)) d = check_overlap(delta);
     // delta = alpha gamma s P: dividing (rather than exp(beta/gamma - s)) keeps P to the
     // relative precision of s and cannot underflow.
