@@ -2,7 +2,9 @@
 /// @file
 /// @brief Tangential behaviour of unbonded contacts: Coulomb friction (eq 24) or none.
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace rockdem::contact {
 
@@ -20,7 +22,11 @@ struct coulomb {
     if (std::abs(s.fs) > cap) s.fs = std::copysign(cap, s.fs);
     return s.fs;
   }
-  static void reset(state& s) { s.fs = 0; }
+  /// Written only where it is not already +0 (bit for bit): most pairs that are tested apart
+  /// were apart before, and a store would dirty their record's cache line for nothing.
+  static void reset(state& s) {
+    if (std::bit_cast<std::uint64_t>(s.fs) != 0) s.fs = 0;
+  }
 };
 
 /// @brief No tangential force at all. The contact state then holds no tangential history (it is
