@@ -79,7 +79,11 @@ inline void report_move(update_report& rep, std::size_t i, double move_r, double
 // The implicit update in SIMD groups, for the build's own target and, where GCC builds for
 // x86-64 without AVX, once more for AVX2 (4 particles a group), picked at run time as the bond
 // loop is (core/lanes.hpp, ROCKDEM_AVX2_COPIES; sim/bond_loop.inl).
+#if defined(__AVX__)
+#define ROCKDEM_LEAPFROG_LANES 4  // a build for AVX itself: its own groups are the wide ones
+#else
 #define ROCKDEM_LEAPFROG_LANES 2
+#endif
 #define ROCKDEM_LEAPFROG_NS generic
 #include "rockdem/integrate/leapfrog_group.inl"
 #if defined(ROCKDEM_AVX2_COPIES)
