@@ -59,18 +59,27 @@ inline chunk_plan plan_chunks(std::size_t n, std::size_t size = 0) {
 }
 
 /// @brief A chunk size for the pairs (a, b), a < b, of a scene: the smallest of a geometric
-/// ladder from max(64, n / 256) up to default_chunk_size(n) for which at most one pair in 500
-/// reaches past its chunk's colour (those run serially after the colours). Smaller chunks give
-/// more chunks per colour, so the threads' shares of a colour are more even: the paper's
-/// 9,400-disk packing, whose bonds reach up to about 800 indices ahead, gets 192 (49 chunks, 12
-/// per colour) instead of 256 (37 chunks, 9 per colour), 2,000 disks 96 instead of 256 (21
-/// chunks against 8). A deterministic function of the pair list, so that results stay
-/// independent of the thread count.
+/// ladder from max(64, min(min_chunk_size, n / 16), n / 256) up to default_chunk_size(n) for
+/// which at most one pair in 500 reaches past its chunk's colour (those run serially after the
+/// colours). A deterministic function of the pair list, so that results stay independent of the
+/// thread count.
+///
+/// Each chunk costs a few hundred cycles a step whatever its size (its last bonds, short of a
+/// SIMD group, run one at a time; its calls; its partial blocks of contact gaps), so chunks are
+/// not made smaller than min_chunk_size: on the peers' 9,501-disk job, one thread, 64 disks a
+/// chunk (149 chunks) took 1.189-1.193 s, 128 took 1.151-1.157 s, 256 (38 chunks) 1.113-1.140
+/// s; two threads 0.573-0.583, 0.559-0.565 and 0.552-0.561 s. More chunks would only even out
+/// the threads' shares of a colour in the phased schedule; the one-pass schedule (sim/step.hpp)
+/// splits the chunks into runs and needs 4 a thread: a smaller scene still gets 16 chunks where
+/// chunks of 64 allow it (4 threads).
+inline constexpr std::size_t min_chunk_size = 256;
+
 template <class Pairs, class Ends>
 std::size_t choose_chunk_size(std::size_t n, const Pairs& pairs, Ends&& ends) {
   const std::size_t fallback = default_chunk_size(n);
   if (n == 0 || pairs.empty()) return fallback;
-  std::size_t size = std::max<std::size_t>(64, (n + 255) / 256);
+  std::size_t size =
+      std::max<std::size_t>({64, std::min<std::size_t>(min_chunk_size, n / 16), (n + 255) / 256});
   for (; size < fallback; size += std::max<std::size_t>(1, size / 4)) {
     std::size_t far = 0;
     for (const auto& q : pairs) {

@@ -490,18 +490,23 @@ void drop_broken_bonds(simulation<M>& sim) {
 namespace detail {
 
 /// @brief Bit i set where gap[i] <= limit, for i < n <= 64 (all n bits without gaps): 16 bytes
-/// a compare on SSE2.
-inline std::uint64_t gap_mask(const std::uint8_t* gap, std::size_t n, std::uint8_t limit) {
-  if (gap == nullptr) return n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+/// a compare on SSE2. `readable` >= n bytes may be read from gap: a last block of fewer than
+/// 16 is then compared whole where 16 are readable, its extra bits dropped (a chunk's
+/// candidates seldom end on a block).
+inline std::uint64_t gap_mask(const std::uint8_t* gap, std::size_t n, std::uint8_t limit,
+                              [[maybe_unused]] std::size_t readable) {
+  const std::uint64_t all = n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+  if (gap == nullptr) return all;
   std::uint64_t m = 0;
   std::size_t i = 0;
 #if defined(__SSE2__)
   const __m128i l = _mm_set1_epi8(static_cast<char>(limit));
-  for (; i + 16 <= n; i += 16) {
+  for (; i < n && i + 16 <= readable; i += 16) {
     const __m128i g = _mm_loadu_si128(reinterpret_cast<const __m128i*>(gap + i));
     const __m128i le = _mm_cmpeq_epi8(_mm_max_epu8(g, l), l);  // max(g, l) == l: g <= l
     m |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(le))) << i;
   }
+  if (i >= n) return m & all;
 #endif
   for (; i < n; ++i) m |= static_cast<std::uint64_t>(gap[i] <= limit) << i;
   return m;
@@ -526,8 +531,9 @@ void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std:
     const auto& gaps = sim.work.gaps;
     const std::uint8_t* const gap = gaps.limit == 255 ? nullptr : gaps.gap.data();
     for (std::size_t q0 = first; q0 < last; q0 += 64) {
-      for (std::uint64_t m = gap_mask(gap == nullptr ? nullptr : gap + q0,
-                                      std::min<std::size_t>(64, last - q0), gaps.limit);
+      for (std::uint64_t m =
+               gap_mask(gap == nullptr ? nullptr : gap + q0, std::min<std::size_t>(64, last - q0),
+                        gaps.limit, gap == nullptr ? 0 : gaps.gap.size() - q0);
            m != 0; m &= m - 1) {
         const std::size_t q = q0 + static_cast<std::size_t>(std::countr_zero(m));
         contact_record<M>& c = cs[q];
