@@ -40,6 +40,13 @@ struct scaled_log_term_root {
   int iterations;  ///< Halley steps taken (0 when the series is already exact)
 };
 
+/// @brief The Lambert W_{-1} expansion for the root x = s - 1 of x - log1p(x) = d, d >= 3,
+/// given L = ln(1 + d): within 1e-3 (relative) of the root (solve_scaled_log_term, below).
+inline double lambert_guess(double d, double L) noexcept {
+  const double u = 1.0 / (1.0 + d);
+  return d + L + L * u * (1.0 + u * (-(L - 2.0) / 2.0 + u * (2.0 * L * L - 9.0 * L + 6.0) / 6.0));
+}
+
 /// @brief Solve x - log1p(x) = d for x = s - 1 >= 0, to full double precision.
 ///
 /// With s = w / gamma, ln P = beta/gamma - s and delta = alpha gamma s exp(beta/gamma - s), so
@@ -56,13 +63,6 @@ struct scaled_log_term_root {
 /// precision in 2 steps over d in [1e-16, 1e6] (iteration counts checked in the test). The step
 /// is kept inside a bracket (0, 1.6 (1 + d)) (s - ln s >= s (1 - 1/e) bounds the root) and falls
 /// back to bisection if it ever leaves it. `d` must be finite and >= 0.
-/// @brief The Lambert W_{-1} expansion below for the root x = s - 1 of x - log1p(x) = d,
-/// d >= 3, given L = ln(1 + d) (to 1e-3 relative; see solve_scaled_log_term).
-inline double lambert_guess(double d, double L) noexcept {
-  const double u = 1.0 / (1.0 + d);
-  return d + L + L * u * (1.0 + u * (-(L - 2.0) / 2.0 + u * (2.0 * L * L - 9.0 * L + 6.0) / 6.0));
-}
-
 inline scaled_log_term_root solve_scaled_log_term(double d) noexcept {
   double x;
   if (d < 3.0) {
