@@ -1,8 +1,9 @@
 // The leapfrog's implicit update in SIMD groups, compiled once per instruction set. No include
 // guard: integrate/leapfrog.hpp includes this file once for the build's own target (namespace
-// `generic`, 2 particles a group, or 4 where the build enables AVX itself, as the bond loop) and, where core/lanes.hpp defines ROCKDEM_AVX2_COPIES, once
-// more inside `#pragma GCC target("avx2")` (namespace `avx2`, 4 a group), which leapfrog::advance
-// takes when its caller says the processor has AVX2 (settings::wide_lanes). Before each
+// `generic`, 2 particles a group, or 4 where the build enables AVX itself, as the bond loop)
+// and, where core/lanes.hpp defines ROCKDEM_AVX2_COPIES, once more inside
+// `#pragma GCC target("avx2")` (namespace `avx2`, 4 a group), which leapfrog::advance takes
+// when its caller says the processor has AVX2 (settings::wide_lanes). Before each
 // inclusion: ROCKDEM_LEAPFROG_NS and ROCKDEM_LEAPFROG_LANES; both are undefined at the end. AVX2
 // without FMA contracts nothing and every lane does the scalar path's operations in the same
 // order, so both give the same bits.
