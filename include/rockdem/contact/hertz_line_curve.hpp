@@ -72,7 +72,8 @@ inline scaled_log_term_root solve_scaled_log_term(double d) noexcept {
     // and the residual x - log1p(x) - d would be rounding noise relative to x there.
     if (q < 1e-3) return {1.0 + x, 0};
   } else {
-    x = lambert_guess(d, std::log(1.0 + d));
+    const double t = 1.0 + d;  // t itself, as the guess uses it (not log1p: the same bits)
+    x = lambert_guess(d, std::log(t));
   }
   double lo = 0.0;
   double hi = 1.6 * (1.0 + d);
