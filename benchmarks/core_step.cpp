@@ -1,9 +1,9 @@
-// Core engine benchmarks: one full step of the paper-size bonded specimen (Hertz contacts,
-// platens, critical damping), intact and after failure; the bond step alone (bonds, dashpots,
-// integration: with explicit dashpots, the same work as ../shared/tools/lean-bond-loop.cpp;
-// with the default semi-implicit ones, which allow a 9x longer step); the bond kernel and
-// contact detection. Each at 1 and 2 threads (real time). items_per_second = particle-steps per
-// second. PaperSpecimenThreadScaling times 1 against 2 threads in alternating bursts.
+// Core engine benchmarks: one full step of the paper-size bonded specimen (Hertz contacts, platens,
+// critical damping), intact and after failure; the bond step alone (bonds, dashpots, integration:
+// with explicit dashpots, the same work as benchmarks/lean_loop.cpp; with the default semi-implicit
+// ones, which allow a 9x longer step); the bond kernel and contact detection. Each at 1 and 2
+// threads (real time). items_per_second = particle-steps per second. PaperSpecimenThreadScaling
+// times 1 against 2 threads in alternating bursts.
 
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>

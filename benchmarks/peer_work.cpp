@@ -1,12 +1,13 @@
-// peer_work: rockdem on the peers' common job (../shared/peers/README.md), timed and reported in
-// the peers' one-line format
+// peer_work: rockdem on the peers' common job (benchmarks/data/peers/README.md: the bonded
+// specimen LAMMPS, LIGGGHTS, YADE and ESyS-Particle are timed on), timed and reported in the
+// peers' one-line format
 //
 //   PEER=rockdem particles=9501 bonds=17856 contacts=C steps=S threads=T wall_s=W
 //   particle_steps_per_s=P
 //
-// The packing (common/packing_2d.txt: id x y r, m), the bond list (common/bonds_2d.txt: i j
-// dist) and the loading are the peers': bottom platen fixed at y = 0, top platen at y = height
-// (common/packing_2d.json) moving down at 0.1 m/s from step 0, no side walls, no gravity, the
+// The packing (packing_2d.txt: id x y r, m), the bond list (bonds_2d.txt: i j dist) and the
+// loading are the peers': bottom platen fixed at y = 0, top platen at y = height
+// (packing_2d.json) moving down at 0.1 m/s from step 0, no side walls, no gravity, the
 // fixed step 1e-8 s, I/O off in the timed loop. The laws are rockdem's, the paper's (Table 2,
 // lab/paper_parameters.hpp): Timoshenko three-spring bonds (eq 1-12, stress-free at the bonded
 // distance), 2D Hertz contacts with Coulomb friction (eq 16-24) against each other and against
@@ -15,14 +16,14 @@
 // this elastic window. Where 1e-8 s is above rockdem's stable bound the program uses 0.8 of the
 // bound instead and says so on stderr.
 //
-// stdout: exactly the one line above. stderr: the step used, the stable bound, and the same
-// sanity figures as common/check_final.py (max |u|, mean dy of the top and bottom 1 mm layers,
-// mean |dx|, NaN count). `--final FILE` writes the final `id x y r` table for the peers'
-// check_final.py and count_contacts.py; `contacts` is counted here with their definition
-// (pairs that overlap at the end and are not in the bond list). `--order rows` (the default)
-// renumbers the disks by rows before the run (specimen::row_order; `hilbert`: along a Hilbert
-// curve), as LAMMPS sorts its atoms; the files' random order (`--order file`) leaves bonded
-// neighbours far apart in the chunk plan. The final table keeps the files' ids either way.
+// stdout: exactly the one line above. stderr: the step used, the stable bound, and the sanity
+// figures every peer's run is checked with (max |u|, mean dy of the top and bottom 1 mm layers,
+// mean |dx|, NaN count). `--final FILE` writes the final `id x y r` table in the files' ids, as the
+// peers write theirs; `contacts` is counted with the peers' definition (pairs that overlap at the
+// end and are not in the bond list). `--order rows` (the default) renumbers the disks by rows
+// before the run (specimen::row_order; `hilbert`: along a Hilbert curve), as LAMMPS sorts its
+// atoms; the files' random order (`--order file`) leaves bonded neighbours far apart in the chunk
+// plan. The final table keeps the files' ids either way.
 
 #include <rockdem/core/error.hpp>
 #include <rockdem/io/atomic_file.hpp>
@@ -48,7 +49,7 @@
 #include <vector>
 
 #ifndef ROCKDEM_PEERS_COMMON
-#define ROCKDEM_PEERS_COMMON "../shared/peers/common"
+#define ROCKDEM_PEERS_COMMON "benchmarks/data/peers"
 #endif
 
 namespace {
@@ -74,7 +75,8 @@ io::options make_options(parameters& p) {
                 "at 0.1 m/s, dt 1e-8 s) with the paper's laws; prints the peers' one-line "
                 "format.");
   o.text("common", p.common,
-         "the peers' common folder (packing_2d.txt, bonds_2d.txt, packing_2d.json)")
+         "the folder of the peers' common job (packing_2d.txt, bonds_2d.txt, packing_2d.json; "
+         "the default: the copy in benchmarks/data/peers)")
       .integer("threads", p.threads, 1, 256, "worker threads of the step (settings::threads)")
       .integer("steps", p.steps, 1, 1'000'000'000, "time steps to time")
       .text("final", p.final_file, "write the final 'id x y r' table to this file (optional)")
@@ -95,7 +97,7 @@ std::vector<std::vector<double>> read_table(const fs::path& path, std::size_t co
   std::ifstream in(path);
   if (!in)
     throw parameter_error("--common: cannot read " + path.string() +
-                          " (give the peers' common folder with --common DIR)");
+                          " (give the folder of the peers' common job with --common DIR)");
   std::vector<std::vector<double>> rows;
   std::string line;
   std::size_t number = 0;
@@ -157,7 +159,7 @@ specimen_input read_common(const fs::path& dir, double& width, double& height) {
   return in;
 }
 
-/// check_final.py's figures: displacement from the initial packing, mean dy of the particles
+/// The peers' sanity figures: displacement from the initial packing, mean dy of the particles
 /// whose initial centre is within 1 mm of the highest (lowest) centre, mean |dx|, NaN count.
 void print_check(const specimen_input& in, const std::vector<vec2>& x) {
   const std::size_t n = in.r.size();
@@ -178,7 +180,7 @@ void print_check(const specimen_input& in, const std::vector<vec2>& x) {
     if (in.y[i] < ybot + 1e-3) bot += d.y(), ++nbot;
   }
   std::fprintf(stderr,
-               "check (as common/check_final.py): n=%zu nan=%zu max|u|=%.3fum top_dy=%.3fum "
+               "check (the peers' figures): n=%zu nan=%zu max|u|=%.3fum top_dy=%.3fum "
                "bottom_dy=%.3fum mean|dx|=%.4fum\n",
                n, nan, umax * 1e6, ntop ? top / ntop * 1e6 : NAN, nbot ? bot / nbot * 1e6 : NAN,
                nok ? dxsum / nok * 1e6 : NAN);
@@ -188,8 +190,8 @@ int run(const parameters& p) {
   const fs::path dir(p.common);
   if (!fs::is_directory(dir))
     throw parameter_error("--common " + p.common +
-                          ": not a directory (the peers' common folder, e.g. "
-                          "/work/shared/peers/common)");
+                          ": not a directory (the folder of the peers' common job, as "
+                          "benchmarks/data/peers)");
   double width = 0, height = 0;
   specimen_input in = read_common(dir, width, height);
   // id[k]: the common files' id of rockdem's particle k.
@@ -248,7 +250,7 @@ int run(const parameters& p) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::uint64_t rebuilds = sim.st.rebuilds - rebuilds0;
 
-  // Contacts as count_contacts.py counts them: overlapping pairs not in the bond list. The
+  // Contacts as the peers count them: overlapping pairs not in the bond list. The
   // candidate list (every unbonded pair within the skin) holds all of them after a rebuild.
   rebuild_neighbors(sim);
   const auto& x = sim.st.particles.x;

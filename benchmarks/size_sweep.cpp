@@ -46,7 +46,7 @@ using namespace rockdem;
 /// The paper's specimen is 51 x 143 mm and holds 9,566 disks with r in [0.3, 0.6] mm.
 constexpr double paper_width = 0.051, paper_height = 0.143, paper_count = 9566;
 /// m/s: slow enough that the ~2e4 steps of a benchmark run at 1e3 disks stay below 0.05%
-/// axial strain, before any bond breaks (at 0.1 m/s they reached 0.25% and broke 1% of them).
+/// axial strain, before any bond breaks (at 0.1 m/s they reach 0.25% and break 1% of them).
 constexpr double platen_speed = 0.01;
 
 /// A random permutation of the particles, the bonds renumbered and sorted (worst-case order).

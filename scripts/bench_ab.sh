@@ -3,10 +3,10 @@
 # machine load: ROUNDS rounds, in each every build's core_step once with FILTER (0.3 s per
 # benchmark), then the median real time of each (build, benchmark).
 #   bash scripts/bench_ab.sh ROUNDS FILTER BUILD_DIR...
-# e.g. the engine of an older commit against the working tree's:
-#   git worktree add /tmp/old COMMIT && cmake -S /tmp/old -B /tmp/old/build -DCMAKE_BUILD_TYPE=Release
-#   cmake --build /tmp/old/build --target benchmark.core_step -j2
-#   bash scripts/bench_ab.sh 5 'PaperSpecimenFullStep/' /tmp/old/build build
+# e.g. the engine at another commit (BASE) against the working tree's:
+#   git worktree add /tmp/base BASE && cmake -S /tmp/base -B /tmp/base/build -DCMAKE_BUILD_TYPE=Release
+#   cmake --build /tmp/base/build --target benchmark.core_step -j2
+#   bash scripts/bench_ab.sh 5 'PaperSpecimenFullStep/' /tmp/base/build build
 set -euo pipefail
 [[ $# -ge 3 ]] || { echo "usage: $0 ROUNDS FILTER BUILD_DIR..." >&2; exit 2; }
 rounds=$1

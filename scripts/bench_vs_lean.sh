@@ -1,36 +1,36 @@
 #!/usr/bin/env bash
-# Runs rockdem's paper-size step benchmarks (one thread) and the shared lean bond loop
-# (../shared/tools/lean-bond-loop.cpp, compiled here with the same -O3 and no -march) in one
-# session: every round runs the lean loop, then the benchmarks, then the lean loop again, and
-# each benchmark's time is divided by the mean of the two lean runs around it. The ratios'
-# median over the rounds (with their range) is printed, so a change of the machine's speed
-# between rounds (these VMs' vCPUs switch between a fast and a ~1.5x slower mode for minutes)
-# does not mix into the ratio. Pin it for a stable figure: taskset -c 0 bash scripts/bench_vs_lean.sh
-# Usage: scripts/bench_vs_lean.sh [rounds=5] [min_time=0.3]. Needs build/ (scripts/build.sh).
+# Runs rockdem's paper-size step benchmarks (one thread) and the plain hand-written bond loop
+# (benchmarks/lean_loop.cpp, built with the same flags) in one run: every round runs the lean
+# loop, then the benchmarks, then the lean loop again, and each benchmark's time is divided by
+# the mean of the two lean runs around it. The ratios' median over the rounds (with their range)
+# is printed, so a change of the machine's speed between rounds (these VMs' vCPUs switch between
+# a fast and a ~1.5x slower mode for minutes) does not mix into the ratio. Pin it for a stable
+# figure: taskset -c 0 bash scripts/bench_vs_lean.sh
+# Usage: scripts/bench_vs_lean.sh [rounds=5] [min_time=0.3]. Needs the benchmarks built in
+# BUILD_DIR (default build; scripts/build.sh): core_step and lean_loop.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 rounds=${1:-5}
 min_time=${2:-0.3}
-lean_src=../shared/tools/lean-bond-loop.cpp
-[ -f "$lean_src" ] || { echo "error: $lean_src not found" >&2; exit 1; }
-[ -x build/benchmarks/core_step ] || { echo "error: build/benchmarks/core_step not built" >&2; exit 1; }
-lean=$(mktemp -t lean.XXXXXX)
-trap 'rm -f "$lean"' EXIT
-g++ -O3 -o "$lean" "$lean_src"
-lean_ns() { "$lean" 98 1500 | sed -E 's/.*ns_per_particle_step=([0-9.]+).*/\1/'; }
+build=${BUILD_DIR:-build}
+for program in core_step lean_loop; do
+  [ -x "$build/benchmarks/$program" ] || { echo "error: $build/benchmarks/$program not built" >&2; exit 1; }
+done
+# 98 x 98 = 9,604 disks, about the paper specimen's 9,572.
+lean_ns() { "$build/benchmarks/lean_loop" 98 1500 | sed -E 's/.*ns_per_particle_step=([0-9.]+).*/\1/'; }
 
 filter='PaperSpecimen(FullStep|BondStep|BondStepSemiImplicit)/1/'
 printf "%-40s %10s %14s %16s\n" benchmark ns/p-step "median vs lean" "range vs lean"
 for ((k = 1; k <= rounds; ++k)); do
-  before=$(lean_ns)
-  rows=$(build/benchmarks/core_step --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
+  first=$(lean_ns)
+  rows=$("$build/benchmarks/core_step" --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
     --benchmark_format=csv 2>/dev/null |
     awk -F, 'NR > 1 && $1 ~ /Paper/ { gsub(/"/, "", $1); sub("/real_time", "", $1); print $1, $3 }')
-  after=$(lean_ns)
-  echo "lean_loop $before 1"
-  echo "lean_loop $after 1"
+  last=$(lean_ns)
+  echo "lean_loop $first 1"
+  echo "lean_loop $last 1"
   # core_step reports us per step on the 9,572-disk specimen.
-  echo "$rows" | awk -v l="$before" -v m="$after" '{ ns = $2 * 1e3 / 9572; print $1, ns, ns / ((l + m) / 2) }'
+  echo "$rows" | awk -v l="$first" -v m="$last" '{ ns = $2 * 1e3 / 9572; print $1, ns, ns / ((l + m) / 2) }'
 done | awk '
   { ns[$1] += $2; c[$1]++; r[$1, c[$1]] = $3 }
   END {

@@ -276,7 +276,7 @@ TEST_CASE("explicit_forward's bound (2/omega)(sqrt(1 + zeta^2) - zeta) from hand
   CHECK(rel(rep.damping_max, cmax) < 1e-7);
   CHECK(rel(rep.bound, 2 / omega * (std::sqrt(1 + zeta * zeta) - zeta)) < 1e-7);
   CHECK(rel(sim.dt, rep.bound) < 1e-12);
-  // Far below the undamped bound (DESIGN-NOTES: the price of explicit dashpots).
+  // Far below the undamped bound: explicit dashpots limit the step (docs/laws.md, "Damping").
   CHECK(rep.bound < 0.5 * 2 / omega);
   // The semi-implicit default keeps the undamped bound 2/omega.
   auto si = pair_sim<beam_damped<critical_viscous<semi_implicit>>>(ra, rb, 1.0);

@@ -1,4 +1,4 @@
-// Stable time step with critical damping (DESIGN-NOTES, "Damping limits the explicit time step"):
+// Stable time step with critical damping (docs/laws.md, "Damping": it limits the explicit step):
 // the computed bound is tight for the undamped lattice, the semi-implicit dashpots keep it, and
 // explicit dashpots cut it by about an order of magnitude. m is a particle's mass, k a bond's kn.
 
@@ -77,7 +77,7 @@ TEST_CASE("undamped lattice: the computed bound is tight") {
   MESSAGE("undamped bound = " << below.bound_over_ref << " sqrt(m/k)");
   CHECK(below.stable);
   CHECK_FALSE(above.stable);
-  // DESIGN-NOTES: stable at 0.49 sqrt(m/k), divergent at 0.65.
+  // About 0.63 sqrt(m/k) on this lattice (docs/laws.md, "Damping"): above 0.49, below 0.65.
   CHECK(below.bound_over_ref > 0.49);
   CHECK(below.bound_over_ref < 0.65);
 }
@@ -91,7 +91,7 @@ TEST_CASE("critical damping, semi-implicit: stable at and well above the undampe
   MESSAGE("semi-implicit bound = " << at.bound_over_ref << " sqrt(m/k)");
   CHECK(at.stable);
   CHECK(twice.stable);
-  CHECK(at.bound_over_ref >= 0.4);  // the issue's target
+  CHECK(at.bound_over_ref >= 0.4);  // the step the semi-implicit scheme must allow
 }
 
 TEST_CASE("critical damping, explicit dashpots: the bound drops about tenfold and holds") {
@@ -100,7 +100,7 @@ TEST_CASE("critical damping, explicit dashpots: the bound drops about tenfold an
   MESSAGE("explicit bound = " << below.bound_over_ref << " sqrt(m/k)");
   CHECK(below.stable);
   CHECK_FALSE(above.stable);
-  // DESIGN-NOTES: stable at 0.065, divergent at 0.082 sqrt(m/k).
+  // About 0.067 sqrt(m/k) on this lattice (docs/laws.md, "Damping"): above 0.05, below 0.082.
   CHECK(below.bound_over_ref > 0.05);
   CHECK(below.bound_over_ref < 0.082);
 }

@@ -17,8 +17,8 @@
 // engine adds to its rate-form springs (shear force and moment, eq 2-3) the motion that brought
 // the particles from x(n-1) to x(n), computed from v(n-1/2). In step 0 that is the motion from
 // x(-1) = x(0) - dt v(-1/2), which never happened after the bonds formed at x(0), so the springs
-// would start loaded by ks dt vs: an O(dt) error that makes the run first order (measured 1.1 to
-// 1.4 before the engine learnt to skip that increment at step 0; the last case checks it).
+// would start loaded by ks dt vs: an O(dt) error that makes the run first order (orders of 1.1
+// to 1.4 measured with it). The engine skips that increment at step 0; the last case checks it.
 #include <rockdem/integrate/external/odeint.hpp>
 
 #include "support/scenes.hpp"

@@ -230,7 +230,7 @@ std::string error_message(F&& f) {
   return "";
 }
 
-/// @brief Mass per unit thickness of a disk, kg/m (DESIGN-NOTES: rho pi r^2).
+/// @brief Mass per unit thickness of a disk, kg/m (rho pi r^2, docs/laws.md "Shape").
 inline double disk_mass(double r) { return rho * pi * r * r; }
 /// @brief Polar moment of inertia per unit thickness of a disk, kg m (m r^2 / 2).
 inline double disk_inertia(double r) { return 0.5 * disk_mass(r) * r * r; }

@@ -5,8 +5,9 @@
 ///
 /// 2D: every force is per unit thickness (N/m), every stiffness N/m/m = Pa, overlaps in m.
 ///
-/// Eq 16 and 18 give a secant stiffness k_nn(P) = P / delta (DESIGN-NOTES "2D Hertz line contact
-/// is a secant law"). Writing b^2 = c_b P (eq 17, 19) and expanding the logarithms,
+/// Eq 16 and 18 give a secant stiffness k_nn(P) = P / delta, not a tangent one: the overlap for a
+/// force P, not its increment (docs/laws.md, "Contact"). Writing b^2 = c_b P (eq 17, 19) and
+/// expanding the logarithms,
 ///
 ///   delta(P) = P / k_nn(P) = alpha P (beta - gamma ln P),
 ///

@@ -32,11 +32,11 @@ namespace rockdem::control {
 /// After `max_reruns` failed trials the interval is halved; see advance().
 ///
 /// The paper (section 3.2) gives the tolerance and the interval, not how the rate is revised.
-/// response_memory = 0 with correction = 1 is the dead-beat rule used here before 2026-12-21;
-/// at the paper's size it made the platen alternate between bursts at the advance limit and
-/// standstill, and E read off the curve came out 2.8-5.2% above the axial control's on five
-/// seeds, against 1.2-1.6% on four of them and 3.9% on the fifth with the defaults since
-/// (docs/accuracy-cost.md).
+/// response_memory = 0 with correction = 1 is the dead-beat rule (each first trial from the
+/// latest interval's response alone, aimed at the target itself); at the paper's size it makes
+/// the platen alternate between bursts at the advance limit and standstill, and E read off the
+/// curve comes out 2.8-5.2% above the axial control's on five seeds, against 1.2-1.6% on four of
+/// them and 3.9% on the fifth with the defaults (docs/accuracy-cost.md).
 template <class Feedback = radial_strain>
 struct rollback {
   Feedback feedback{};
@@ -60,21 +60,21 @@ struct rollback {
   double initial_velocity = 0.05;  ///< m/s, the first interval's first trial
   /// @brief Weight m in [0, 1) of the earlier intervals in the response dy/d(displacement) that
   /// sets each interval's first trial: the response is (sum of m^k dy_k) / (sum of m^k v_k T_k)
-  /// over the accepted intervals, k = 0 the latest. 0: the latest interval alone (the rule
-  /// before 2026-12-21). One interval's ratio is noise where the platen hardly moved (the radial
-  /// strain still rings and creeps), and a first trial from it swings the platen between bursts
-  /// and standstill.
+  /// over the accepted intervals, k = 0 the latest. 0: the latest interval alone (with
+  /// correction = 1, the dead-beat rule). One interval's ratio is noise where the platen hardly
+  /// moved (the radial strain still rings and creeps), and a first trial from it swings the
+  /// platen between bursts and standstill.
   double response_memory = 0.75;
-  /// @brief Share k in (0, 1] of a lag at an interval's start that its trials set out to make
-  /// up: while the feedback is behind its target they aim at y_start + rate T + k (y*(t_start) -
-  /// y_start), kept within half the tolerance band around the target y*(t_start + T); while it
-  /// is ahead (the specimen dilating faster than asked: cracking) they aim at the target itself,
-  /// so that the platen backs off in full. Acceptance is judged against the target either way.
-  /// 1: the trials always aim at the target (the rule before 2026-12-21). The radial strain lags
-  /// the platen by part of an interval, so making up a whole lag in one interval overshoots and
-  /// the rate alternates between intervals; at the peak a secant search that makes up a
-  /// band-edge lag in one interval drives the platen into the specimen. Tried at the paper's size
-  /// (docs/accuracy-cost.md): a lead, too, corrected in part let seeds 4 and 5 of five fail as
+  /// @brief Share k in (0, 1] of a lag at an interval's start that its trials set out to make up:
+  /// while the feedback is behind its target they aim at y_start + rate T + k (y*(t_start) -
+  /// y_start), kept within half the tolerance band around the target y*(t_start + T); while it is
+  /// ahead (the specimen dilating faster than asked: cracking) they aim at the target itself, so
+  /// that the platen backs off in full. Acceptance is judged against the target either way. 1: the
+  /// trials always aim at the target (with response_memory = 0, the dead-beat rule). The radial
+  /// strain lags the platen by part of an interval, so making up a whole lag in one interval
+  /// overshoots and the rate alternates between intervals; at the peak a secant search that makes
+  /// up a band-edge lag in one interval drives the platen into the specimen. Tried at the paper's
+  /// size (docs/accuracy-cost.md): a lead, too, corrected in part let seeds 4 and 5 of five fail as
   /// Class I; a lead corrected in part up to half the band, in full beyond, read seed 5's E 7%
   /// high.
   double correction = 0.3;

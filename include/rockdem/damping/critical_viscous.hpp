@@ -15,7 +15,8 @@ namespace rockdem::damping {
 /// damping operator and keeps the explicit step near its undamped bound (docs/laws.md).
 struct semi_implicit {};
 /// @brief Scheme tag: dashpot forces from the old velocities, as a plain explicit code does.
-/// Kept for comparison: it costs a factor of about 7 in stable step (DESIGN-NOTES).
+/// Kept for comparison: on a bonded lattice its stable step is about a ninth of the undamped
+/// bound that semi_implicit keeps (docs/laws.md, "Damping").
 struct explicit_forward {};
 
 /// @brief Dashpots C = 2 zeta sqrt(m_ij k) in the normal and shear directions of every bond and

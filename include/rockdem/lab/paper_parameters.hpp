@@ -38,8 +38,8 @@ struct paper_parameters {
         .integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "packing seed")
         .choice("particle_order", particle_order, {"packing", "rows", "hilbert"},
                 "particle numbering: 'rows' (the default: a bond's disks at most two rows apart in "
-                "memory), 'packing' (placement order; the default before 2026-12-20) or "
-                "'hilbert'");
+                "memory), 'packing' (the packer's placement order) or 'hilbert' (along a Hilbert "
+                "curve); the same specimen, the sums in another order");
     if (rectangle)
       o.real("width_mm", width_mm, 0, 1e4, "specimen width, mm", true)
           .real("height_mm", height_mm, 0, 1e4, "specimen height, mm", true);
