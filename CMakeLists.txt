@@ -1,9 +1,12 @@
 # rockdem: header-only C++20 bonded-particle DEM of rock.
 #
-# The library is one INTERFACE target, rockdem::rockdem, whose only usage requirements are the
-# include path, C++20, Eigen and the threads library. Tests, examples and benchmarks are built only when rockdem is the
-# top-level project; their warning and sanitizer flags live on helper targets that only they link,
-# so nothing here changes a user's global flags.
+# The library is two INTERFACE targets: rockdem::rockdem, the engine and the laws, whose only
+# usage requirements are the include path, C++20, Eigen and the threads library; and rockdem::io,
+# the file formats (io/*.hpp: JSON summaries and config files, checkpoints, CSV, VTK, SVG) and
+# the laboratory programs' headers that write or read them, which adds nlohmann_json. Tests,
+# examples and benchmarks are built only when rockdem is the top-level project; their warning and
+# sanitizer flags live on helper targets that only they link, so nothing here changes a user's
+# global flags.
 cmake_minimum_required(VERSION 3.21) # PROJECT_IS_TOP_LEVEL
 project(rockdem VERSION 0.1.0 LANGUAGES CXX)
 
@@ -30,6 +33,14 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED) # the step's worker threads (settings::threads)
+# nlohmann_json 3.9 or later (ordered_json) for rockdem::io: required by our own tests, examples
+# and benchmarks, optional for a project that adds rockdem as a subdirectory (no rockdem::io
+# without it).
+if(ROCKDEM_BUILD_TESTS OR ROCKDEM_BUILD_EXAMPLES OR ROCKDEM_BUILD_BENCHMARKS)
+  find_package(nlohmann_json 3.9 REQUIRED)
+else()
+  find_package(nlohmann_json 3.9 QUIET)
+endif()
 
 # --- the library ----------------------------------------------------------------------------------
 add_library(rockdem INTERFACE)
@@ -40,11 +51,22 @@ target_include_directories(rockdem INTERFACE
 target_compile_features(rockdem INTERFACE cxx_std_20)
 target_link_libraries(rockdem INTERFACE Eigen3::Eigen Threads::Threads)
 
+if(nlohmann_json_FOUND)
+  add_library(rockdem_io INTERFACE)
+  add_library(rockdem::io ALIAS rockdem_io)
+  set_target_properties(rockdem_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(rockdem_io INTERFACE rockdem nlohmann_json::nlohmann_json)
+endif()
+
 # --- install and package config -------------------------------------------------------------------
 set(ROCKDEM_INSTALL_CMAKEDIR "lib/cmake/rockdem")
 install(TARGETS rockdem EXPORT rockdemTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT rockdemTargets NAMESPACE rockdem:: DESTINATION ${ROCKDEM_INSTALL_CMAKEDIR})
+if(TARGET rockdem_io) # its own export set: rockdem::rockdem loads without nlohmann_json
+  install(TARGETS rockdem_io EXPORT rockdemIoTargets)
+  install(EXPORT rockdemIoTargets NAMESPACE rockdem:: DESTINATION ${ROCKDEM_INSTALL_CMAKEDIR})
+endif()
 configure_package_config_file(cmake/rockdemConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/rockdemConfig.cmake
   INSTALL_DESTINATION ${ROCKDEM_INSTALL_CMAKEDIR})

@@ -3,20 +3,26 @@
 # Skipped, with a message, when Google Benchmark is not installed.
 #
 # Plain programs (their own main, no Google Benchmark), built whether or not it is installed:
-# peer_work (the peers' common job, ../shared/peers) and accuracy_cost (the accuracy-cost study,
-# docs/accuracy-cost.md; it needs Boost's headers for the Odeint adapter).
-set(ROCKDEM_PLAIN_BENCHMARKS peer_work accuracy_cost)
+# peer_work (the peers' common job, its data in data/peers), accuracy_cost (the accuracy-cost
+# study, docs/accuracy-cost.md; it needs Boost's headers for the Odeint adapter) and lean_loop
+# (the paper's bond work as a plain hand-written loop, scripts/bench_vs_lean.sh's yardstick; it
+# includes no rockdem header and takes only the benchmarks' flags).
+set(ROCKDEM_PLAIN_BENCHMARKS peer_work accuracy_cost lean_loop)
+add_executable(benchmark.lean_loop ${CMAKE_CURRENT_SOURCE_DIR}/lean_loop.cpp)
+set_target_properties(benchmark.lean_loop PROPERTIES OUTPUT_NAME lean_loop)
+target_compile_features(benchmark.lean_loop PRIVATE cxx_std_20)
+target_link_libraries(benchmark.lean_loop PRIVATE rockdem_warnings)
 add_executable(benchmark.peer_work ${CMAKE_CURRENT_SOURCE_DIR}/peer_work.cpp)
 set_target_properties(benchmark.peer_work PROPERTIES OUTPUT_NAME peer_work)
 target_compile_definitions(benchmark.peer_work
-  PRIVATE ROCKDEM_PEERS_COMMON="${PROJECT_SOURCE_DIR}/../shared/peers/common")
-target_link_libraries(benchmark.peer_work PRIVATE rockdem::rockdem rockdem_warnings)
+  PRIVATE ROCKDEM_PEERS_COMMON="${CMAKE_CURRENT_SOURCE_DIR}/data/peers")
+target_link_libraries(benchmark.peer_work PRIVATE rockdem::io rockdem_warnings)
 find_package(Boost 1.70 QUIET)
 if(Boost_FOUND)
   add_executable(benchmark.accuracy_cost ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_cost.cpp)
   set_target_properties(benchmark.accuracy_cost PROPERTIES OUTPUT_NAME accuracy_cost)
-  target_link_libraries(benchmark.accuracy_cost PRIVATE rockdem::rockdem Boost::headers
-                                                         rockdem_warnings)
+  target_link_libraries(benchmark.accuracy_cost PRIVATE rockdem::io Boost::headers
+                                                    rockdem_warnings)
 else()
   message(STATUS "rockdem: Boost not found; benchmarks/accuracy_cost is not built")
 endif()
@@ -35,6 +41,6 @@ foreach(source IN LISTS ROCKDEM_BENCHMARK_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(benchmark.${name} ${source})
   set_target_properties(benchmark.${name} PROPERTIES OUTPUT_NAME ${name})
-  target_link_libraries(benchmark.${name} PRIVATE rockdem::rockdem benchmark::benchmark
-                                                   rockdem_warnings)
+  target_link_libraries(benchmark.${name} PRIVATE rockdem::io benchmark::benchmark
+                                              rockdem_warnings)
 endforeach()

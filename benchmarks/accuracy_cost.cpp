@@ -467,20 +467,20 @@ std::string ucs_csv_row(const outcome& o, bool is_ref) {
   return r;
 }
 
-void json_number(io::json_writer& j, const char* k, double v) {
+void json_number(io::json& j, const char* k, double v) {
   if (std::isfinite(v))
-    j.key(k).value(v);
+    j[k] = v;
   else
-    j.key(k).value(nullptr);
+    j[k] = nullptr;
 }
 
-void json_meta(io::json_writer& j, const context& c, const std::string& knob, double seconds) {
-  j.key("knob").value(knob);
-  j.key("started").value(c.started);
-  j.key("finished").value(now_text());
-  j.key("knob_wall_s").value(seconds);
-  j.key("load_average_at_end").value(load_average());
-  j.key("machine").value("2-core shared VM (AMD EPYC), one thread per run");
+void json_meta(io::json& j, const context& c, const std::string& knob, double seconds) {
+  j["knob"] = knob;
+  j["started"] = c.started;
+  j["finished"] = now_text();
+  j["knob_wall_s"] = seconds;
+  j["load_average_at_end"] = load_average();
+  j["machine"] = "2-core shared VM (AMD EPYC), one thread per run";
 }
 
 void write_ucs_knob(const context& c, const std::string& knob, const std::vector<outcome>& runs,
@@ -488,48 +488,46 @@ void write_ucs_knob(const context& c, const std::string& knob, const std::vector
   std::string csv = ucs_csv_header;
   for (std::size_t k = 0; k < runs.size(); ++k) csv += ucs_csv_row(runs[k], k == ref);
   io::write_file_atomically(c.out / (knob + ".csv"), csv);
-  io::json_writer j;
-  j.begin_object();
+  io::json j = io::json::object();
   json_meta(j, c, knob, seconds);
-  j.key("reference").value(runs[ref].s.label);
-  j.key("runs").begin_array();
+  j["reference"] = runs[ref].s.label;
+  io::json list = io::json::array();
   for (const auto& o : runs) {
-    j.begin_object();
-    j.key("label").value(o.s.label);
-    json_number(j, "value", o.s.value);
-    j.key("particles").value(o.particles);
-    j.key("seed").value(o.s.seed);
-    j.key("control").value(o.s.control);
-    json_number(j, "dt_s", o.dt);
-    json_number(j, "stable_bound_s", o.bound);
-    j.key("steps").value(o.steps);
-    j.key("rerun_steps").value(o.rerun_steps);
-    json_number(j, "wall_s", o.wall_s);
-    json_number(j, "cpu_s", o.cpu_s);
-    json_number(j, "ucs_MPa", o.ucs / 1e6);
-    json_number(j, "E_GPa", o.E / 1e9);
-    json_number(j, "nu", o.nu);
-    json_number(j, "peak_axial_strain", o.peak_strain);
-    json_number(j, "max_platen_speed_up_to_peak_m_s", o.max_speed);
-    j.key("class").value(o.behaviour);
-    j.key("stop").value(o.stop);
-    if (!o.failure.empty()) j.key("failure").value(o.failure);
-    json_number(j, "unbalanced_ratio_peak", o.unbalanced_peak);
-    json_number(j, "platen_imbalance_peak", o.imbalance_peak);
-    json_number(j, "err_ucs_pct", o.e_ucs);
-    json_number(j, "err_E_pct", o.e_E);
-    json_number(j, "E_smoothed_GPa", o.E_smoothed / 1e9);
-    json_number(j, "err_E_smoothed_pct", o.e_E_smoothed);
-    json_number(j, "err_nu_pct", o.e_nu);
-    json_number(j, "err_peak_strain_pct", o.e_peak_strain);
-    json_number(j, "err_post_peak_stress_pct", o.e_post_stress);
-    json_number(j, "err_post_peak_strain_pct", o.e_post_strain);
-    json_number(j, "worst_error_pct", o.worst_error);
-    j.end_object();
+    io::json e = io::json::object();
+    e["label"] = o.s.label;
+    json_number(e, "value", o.s.value);
+    e["particles"] = o.particles;
+    e["seed"] = o.s.seed;
+    e["control"] = o.s.control;
+    json_number(e, "dt_s", o.dt);
+    json_number(e, "stable_bound_s", o.bound);
+    e["steps"] = o.steps;
+    e["rerun_steps"] = o.rerun_steps;
+    json_number(e, "wall_s", o.wall_s);
+    json_number(e, "cpu_s", o.cpu_s);
+    json_number(e, "ucs_MPa", o.ucs / 1e6);
+    json_number(e, "E_GPa", o.E / 1e9);
+    json_number(e, "nu", o.nu);
+    json_number(e, "peak_axial_strain", o.peak_strain);
+    json_number(e, "max_platen_speed_up_to_peak_m_s", o.max_speed);
+    e["class"] = o.behaviour;
+    e["stop"] = o.stop;
+    if (!o.failure.empty()) e["failure"] = o.failure;
+    json_number(e, "unbalanced_ratio_peak", o.unbalanced_peak);
+    json_number(e, "platen_imbalance_peak", o.imbalance_peak);
+    json_number(e, "err_ucs_pct", o.e_ucs);
+    json_number(e, "err_E_pct", o.e_E);
+    json_number(e, "E_smoothed_GPa", o.E_smoothed / 1e9);
+    json_number(e, "err_E_smoothed_pct", o.e_E_smoothed);
+    json_number(e, "err_nu_pct", o.e_nu);
+    json_number(e, "err_peak_strain_pct", o.e_peak_strain);
+    json_number(e, "err_post_peak_stress_pct", o.e_post_stress);
+    json_number(e, "err_post_peak_strain_pct", o.e_post_strain);
+    json_number(e, "worst_error_pct", o.worst_error);
+    list.push_back(std::move(e));
   }
-  j.end_array();
-  j.end_object();
-  io::write_file_atomically(c.out / (knob + ".json"), j.str() + "\n");
+  j["runs"] = std::move(list);
+  io::write_json_file(c.out / (knob + ".json"), j);
 }
 
 void write_svg(const context& c, const std::string& name, const std::vector<io::xy_series>& s,
@@ -769,32 +767,30 @@ void knob_particles(const context& c) {
            fmt(100 * cs.sd_nu / cs.nu) + "," + fmt(cs.e_ucs) + "," + fmt(cs.e_E) + "," +
            fmt(cs.e_nu) + "," + fmt(cs.worst) + "," + (&cs == &ref ? "1" : "0") + "\n";
   io::write_file_atomically(c.out / "particles.csv", csv);
-  io::json_writer j;
-  j.begin_object();
+  io::json j = io::json::object();
   json_meta(j, c, "particles", seconds_since(t0));
-  j.key("reference").value("n=" + std::to_string(ref.count) + " (mean over its seeds)");
-  j.key("counts").begin_array();
+  j["reference"] = "n=" + std::to_string(ref.count) + " (mean over its seeds)";
+  io::json list = io::json::array();
   for (const auto& cs : sums) {
-    j.begin_object();
-    j.key("count").value(cs.count);
-    j.key("seeds").value(cs.runs);
-    json_number(j, "particles_mean", cs.particles);
-    json_number(j, "wall_s_mean", cs.wall);
-    json_number(j, "cpu_s_mean", cs.cpu);
-    json_number(j, "ucs_MPa", cs.ucs / 1e6);
-    json_number(j, "ucs_sd_MPa", cs.sd_ucs / 1e6);
-    json_number(j, "E_GPa", cs.E / 1e9);
-    json_number(j, "E_sd_GPa", cs.sd_E / 1e9);
-    json_number(j, "nu", cs.nu);
-    json_number(j, "nu_sd", cs.sd_nu);
-    json_number(j, "err_ucs_pct", cs.e_ucs);
-    json_number(j, "err_E_pct", cs.e_E);
-    json_number(j, "err_nu_pct", cs.e_nu);
-    j.end_object();
+    io::json e = io::json::object();
+    e["count"] = cs.count;
+    e["seeds"] = cs.runs;
+    json_number(e, "particles_mean", cs.particles);
+    json_number(e, "wall_s_mean", cs.wall);
+    json_number(e, "cpu_s_mean", cs.cpu);
+    json_number(e, "ucs_MPa", cs.ucs / 1e6);
+    json_number(e, "ucs_sd_MPa", cs.sd_ucs / 1e6);
+    json_number(e, "E_GPa", cs.E / 1e9);
+    json_number(e, "E_sd_GPa", cs.sd_E / 1e9);
+    json_number(e, "nu", cs.nu);
+    json_number(e, "nu_sd", cs.sd_nu);
+    json_number(e, "err_ucs_pct", cs.e_ucs);
+    json_number(e, "err_E_pct", cs.e_E);
+    json_number(e, "err_nu_pct", cs.e_nu);
+    list.push_back(std::move(e));
   }
-  j.end_array();
-  j.end_object();
-  io::write_file_atomically(c.out / "particles.json", j.str() + "\n");
+  j["counts"] = std::move(list);
+  io::write_json_file(c.out / "particles.json", j);
 
   std::vector<io::xy_series> s(6);
   const char* names[3] = {"UCS", "E", "nu"};
@@ -842,8 +838,8 @@ void knob_radial(const context& c) {
   rollback(1000, 0.01, "tolerance");
   for (std::int64_t n : {250, 500, 1000, 2000, 4000}) rollback(n, 0.05, "interval");
   for (double tol : {0.02, 0.1}) rollback(1000, tol, "tolerance");
-  // The first trial's rule (1000 steps, 5%): memory 0 with correction 1 is the dead-beat rule of
-  // the runs before 2026-12-21; the library's default (0.75, 0.3) is the interval:n=1000 run.
+  // The first trial's rule (1000 steps, 5%): memory 0 with correction 1 is the dead-beat rule
+  // (control/rollback.hpp); the library's default (0.75, 0.3) is the interval:n=1000 run.
   for (const auto& [m, k] : {std::pair{0.0, 1.0}, {0.5, 0.5}, {0.9, 0.15}}) {
     rollback(1000, 0.05, "first_trial");
     auto& s = ladder.back();
@@ -1181,35 +1177,33 @@ void knob_integrator(const context& c) {
   std::string csvb = header;
   for (const auto& r : b) csvb += row_text(r, &r == &rb);
   io::write_file_atomically(c.out / "integrator_free.csv", csvb);
-  io::json_writer j;
-  j.begin_object();
+  io::json j = io::json::object();
   json_meta(j, c, "integrator", seconds_since(t0));
-  j.key("particles").value(c.opt.particles);
-  j.key("reference_damped").value("runge_kutta4 dt=0.025 x bound");
-  j.key("reference_free").value("symplectic_rkn_sb3a_mclachlan dt=0.05 x bound");
+  j["particles"] = c.opt.particles;
+  j["reference_damped"] = "runge_kutta4 dt=0.025 x bound";
+  j["reference_free"] = "symplectic_rkn_sb3a_mclachlan dt=0.05 x bound";
   for (const auto* rows : {&a, &b}) {
-    j.key(rows == &a ? "damped_loading" : "free_vibration").begin_array();
+    io::json list = io::json::array();
     for (const auto& r : *rows) {
-      j.begin_object();
-      j.key("stepper").value(r.stepper);
-      j.key("time_step_fraction").value(r.fraction);
-      j.key("dt_s").value(r.dt);
-      j.key("steps").value(r.steps);
-      j.key("wall_s").value(r.wall_s);
-      j.key("cpu_s").value(r.cpu_s);
-      j.key("stable").value(r.stable);
-      json_number(j, "err_stress_pct", r.e_stress);
-      json_number(j, "err_E_pct", r.e_E);
-      json_number(j, "err_nu_pct", r.e_nu);
-      json_number(j, "err_curve_rms_pct", r.e_curve);
-      json_number(j, "err_position_pct", r.e_pos);
-      json_number(j, "energy_error", r.drift);
-      j.end_object();
+      io::json e = io::json::object();
+      e["stepper"] = r.stepper;
+      e["time_step_fraction"] = r.fraction;
+      e["dt_s"] = r.dt;
+      e["steps"] = r.steps;
+      e["wall_s"] = r.wall_s;
+      e["cpu_s"] = r.cpu_s;
+      e["stable"] = r.stable;
+      json_number(e, "err_stress_pct", r.e_stress);
+      json_number(e, "err_E_pct", r.e_E);
+      json_number(e, "err_nu_pct", r.e_nu);
+      json_number(e, "err_curve_rms_pct", r.e_curve);
+      json_number(e, "err_position_pct", r.e_pos);
+      json_number(e, "energy_error", r.drift);
+      list.push_back(std::move(e));
     }
-    j.end_array();
+    j[rows == &a ? "damped_loading" : "free_vibration"] = std::move(list);
   }
-  j.end_object();
-  io::write_file_atomically(c.out / "integrator.json", j.str() + "\n");
+  io::write_json_file(c.out / "integrator.json", j);
 
   const auto plot_rows = [&](const std::vector<integrator_row>& rows, const integrator_row& ref,
                              const std::string& file, const std::string& title,

@@ -1,7 +1,9 @@
-# One executable per examples/<name>.cpp, named <name> (build/examples/<name>).
+# One executable per examples/<name>.cpp, named <name> (build/examples/<name>); each links
+# rockdem::io (the programs read config files and write their results).
+# minimal.cpp is the one to read first (ctest examples.minimal runs it).
 file(GLOB ROCKDEM_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(source IN LISTS ROCKDEM_EXAMPLE_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE rockdem::rockdem rockdem_warnings rockdem_sanitizers)
+  target_link_libraries(${name} PRIVATE rockdem::io rockdem_warnings rockdem_sanitizers)
 endforeach()

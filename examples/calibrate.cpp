@@ -21,6 +21,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -216,49 +217,41 @@ int run(parameters& p, io::options& opts) {
     seeds.push_back(s.model.seed);
   }
 
-  io::json_writer j;
-  j.begin_object();
-  lab::write_json_members(j, r, p.targets);
-  j.key("start");
-  lab::write_json(j, start);
-  j.key("fixed").begin_array();
+  io::json j = io::json::object();
+  lab::add_json_members(j, r, p.targets);
+  j["start"] = lab::to_json(start);
+  io::json fixed = io::json::array();
   for (const std::string& k : split(p.fix))
-    if (k != "none") j.value(k);
-  j.end_array();
-  j.key("simulations")
-      .value(r.trials.size() * ((p.targets.ucs.enabled || p.targets.youngs_modulus.enabled ||
-                                 p.targets.poissons_ratio.enabled) +
-                                p.targets.tensile_strength.enabled));
-  j.key("seeds").begin_object();
-  j.key("seeds").array(seeds);
-  j.key("runs").begin_array();
-  for (const auto& m : runs) lab::write_json(j, m);
-  j.end_array();
+    if (k != "none") fixed.push_back(k);
+  j["fixed"] = std::move(fixed);
+  j["simulations"] =
+      r.trials.size() * ((p.targets.ucs.enabled || p.targets.youngs_modulus.enabled ||
+                          p.targets.poissons_ratio.enabled) +
+                         p.targets.tensile_strength.enabled);
+  io::json by_seed = io::json::object();
+  by_seed["seeds"] = seeds;
+  by_seed["runs"] = io::json::array();
+  for (const auto& m : runs) by_seed["runs"].push_back(lab::to_json(m));
   if (!runs.empty()) {
     const lab::macro_statistics st = lab::statistics(runs);
-    j.key("mean");
-    lab::write_json(j, st.mean);
-    j.key("deviation");
-    lab::write_json(j, st.deviation);
-    j.key("min");
-    lab::write_json(j, st.min);
-    j.key("max");
-    lab::write_json(j, st.max);
+    by_seed["mean"] = lab::to_json(st.mean);
+    by_seed["deviation"] = lab::to_json(st.deviation);
+    by_seed["min"] = lab::to_json(st.min);
+    by_seed["max"] = lab::to_json(st.max);
   }
-  j.end_object();
-  j.key("settings").begin_object();
-  for (const auto& [k, v] : opts.values()) j.key(k).value(v);
-  j.end_object();
-  j.end_object();
+  j["seeds"] = std::move(by_seed);
+  io::json settings = io::json::object();
+  for (const auto& [k, v] : opts.values()) settings[k] = v;
+  j["settings"] = std::move(settings);
 
-  io::write_file_atomically(out / "calibration.json", j.str());
+  io::write_json_file(out / "calibration.json", j);
   io::write_file_atomically(
       out / "calibration_convergence.svg",
       convergence_svg(r, p.targets,
                       "calibrate: " + std::to_string(p.tests.model.particles) +
                           " particles, seed " + std::to_string(p.tests.model.seed)));
   std::fprintf(stderr, "wrote %s/{calibration.json,calibration_convergence.svg}\n", p.out.c_str());
-  std::printf("%s\n", j.str().c_str());
+  std::printf("%s\n", io::json_text(j).c_str());
   return r.converged ? 0 : 3;
 }
 

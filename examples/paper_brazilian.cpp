@@ -9,6 +9,7 @@
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
+#include <rockdem/io/number.hpp>
 #include <rockdem/io/options.hpp>
 #include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
@@ -25,6 +26,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -54,7 +56,7 @@ io::options make_options(parameters& p) {
       .real("platen_velocity", p.platen_velocity, 0, 100, "top platen speed, m/s", true)
       .integer("interval", p.interval, 1, 100'000'000, "steps between progress reports")
       .integer("record_every", p.record_every, 1, 100'000'000, "steps between curve points")
-      .real("stop_fraction", p.stop_fraction, 0, 1,
+      .real("stop_fraction", p.stop_fraction, 0, 0.99,
             "stop when the force falls below this x peak (with 0.5% of the bonds broken)", true)
       .real("max_axial_strain", p.max_axial_strain, 0, 1,
             "stop at this diametral strain (axial gauges)", true);
@@ -158,25 +160,23 @@ int run(parameters& p) {
   for (const auto& k : log.cracks)
     if (k.step <= curve[ip].step) ++(k.mode == bond::crack_mode::tensile ? pre_tensile : pre_shear);
 
-  io::json_writer j;
-  j.begin_object();
-  j.key("tensile_strength_MPa").value(strength / 1e6);
-  j.key("peak_force_N_per_m").value(lab::brazilian_peak_force(test.rig));
-  j.key("peak_platen_displacement_m").value(curve[ip].platen_displacement);
-  j.key("peak_axial_strain").value(curve[ip].axial_strain);
-  j.key("peak_step").value(static_cast<double>(curve[ip].step));
-  j.key("diameter_m").value(D);
+  io::json j = io::json::object();
+  j["tensile_strength_MPa"] = strength / 1e6;
+  j["peak_force_N_per_m"] = lab::brazilian_peak_force(test.rig);
+  j["peak_platen_displacement_m"] = curve[ip].platen_displacement;
+  j["peak_axial_strain"] = curve[ip].axial_strain;
+  j["peak_step"] = curve[ip].step;
+  j["diameter_m"] = D;
   lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, wall);
-  j.key("stop_reason").value(std::string(lab::to_string(why)));
-  j.key("tensile_cracks").value(static_cast<double>(log.tensile));
-  j.key("shear_cracks").value(static_cast<double>(log.shear));
-  j.key("pre_peak_tensile_cracks").value(static_cast<double>(pre_tensile));
-  j.key("pre_peak_shear_cracks").value(static_cast<double>(pre_shear));
-  j.key("ae_energy_J").value(log.energy);
-  j.key("parameters").begin_object();
-  for (const auto& [k, v] : make_options(p).values()) j.key(k).value(v);
-  j.end_object();
-  j.end_object();
+  j["stop_reason"] = std::string(lab::to_string(why));
+  j["tensile_cracks"] = log.tensile;
+  j["shear_cracks"] = log.shear;
+  j["pre_peak_tensile_cracks"] = pre_tensile;
+  j["pre_peak_shear_cracks"] = pre_shear;
+  j["ae_energy_J"] = log.energy;
+  io::json parameters = io::json::object();
+  for (const auto& [k, v] : make_options(p).values()) parameters[k] = v;
+  j["parameters"] = std::move(parameters);
 
   std::vector<vec2> x0(pk.packing.r.size());
   for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = vec2(pk.packing.x[i], pk.packing.y[i]);
@@ -203,12 +203,12 @@ int run(parameters& p) {
       out / "crack_map.svg",
       io::crack_map_svg(log.cracks, D, D, curve[ip].step,
                         "Brazilian test cracks (tensile filled, shear open)", &x0, &pk.packing.r));
-  io::write_file_atomically(out / "summary.json", j.str());
+  io::write_json_file(out / "summary.json", j);
   std::fprintf(stderr,
                "wrote %s/{curve.csv,cracks.csv,summary.json,crack_map.svg,"
                "force_displacement.svg}\n",
                p.out.c_str());
-  std::printf("%s\n", j.str().c_str());
+  std::printf("%s\n", io::json_text(j).c_str());
   return 0;
 }
 

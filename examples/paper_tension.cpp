@@ -9,6 +9,7 @@
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
+#include <rockdem/io/number.hpp>
 #include <rockdem/io/options.hpp>
 #include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
@@ -25,6 +26,7 @@
 #include <iostream>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -56,7 +58,7 @@ io::options make_options(parameters& p) {
       .real("grip_velocity", p.grip_velocity, 0, 100, "top grip speed, m/s", true)
       .integer("interval", p.interval, 1, 100'000'000, "steps between progress reports")
       .integer("record_every", p.record_every, 1, 100'000'000, "steps between curve points")
-      .real("stop_fraction", p.stop_fraction, 0, 1,
+      .real("stop_fraction", p.stop_fraction, 0, 0.99,
             "stop when the stress falls below this x peak (with 0.5% of the bonds broken)", true)
       .real("max_strain", p.max_strain, 0, 1, "stop at this grip strain", true);
   return o;
@@ -175,32 +177,30 @@ int run(parameters& p) {
     if (k.step <= curve[ip].step) ++(k.mode == bond::crack_mode::tensile ? pre_tensile : pre_shear);
   const double modulus = secant_modulus(curve);
 
-  io::json_writer j;
-  j.begin_object();
-  j.key("tensile_strength_MPa").value(strength / 1e6);
-  j.key("bottom_grip_stress_at_peak_MPa").value(curve[ip].bottom_stress / 1e6);
-  j.key("peak_strain").value(curve[ip].strain);
-  j.key("peak_gauge_strain").value(curve[ip].gauge_strain);
-  j.key("peak_step").value(static_cast<double>(curve[ip].step));
+  io::json j = io::json::object();
+  j["tensile_strength_MPa"] = strength / 1e6;
+  j["bottom_grip_stress_at_peak_MPa"] = curve[ip].bottom_stress / 1e6;
+  j["peak_strain"] = curve[ip].strain;
+  j["peak_gauge_strain"] = curve[ip].gauge_strain;
+  j["peak_step"] = curve[ip].step;
   if (std::isfinite(modulus))
-    j.key("youngs_modulus_GPa").value(modulus / 1e9);
+    j["youngs_modulus_GPa"] = modulus / 1e9;
   else
-    j.key("youngs_modulus_GPa").value(nullptr);
+    j["youngs_modulus_GPa"] = nullptr;
   lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, wall);
-  j.key("grip_particles_top").value(static_cast<double>(test.rig.top_grip.size()));
-  j.key("grip_particles_bottom").value(static_cast<double>(test.rig.bottom_grip.size()));
-  j.key("grip_depth_m").value(test.rig.grip_depth);
-  j.key("free_length_m").value(test.rig.free_length);
-  j.key("stop_reason").value(std::string(lab::to_string(why)));
-  j.key("tensile_cracks").value(static_cast<double>(log.tensile));
-  j.key("shear_cracks").value(static_cast<double>(log.shear));
-  j.key("pre_peak_tensile_cracks").value(static_cast<double>(pre_tensile));
-  j.key("pre_peak_shear_cracks").value(static_cast<double>(pre_shear));
-  j.key("ae_energy_J").value(log.energy);
-  j.key("parameters").begin_object();
-  for (const auto& [k, v] : make_options(p).values()) j.key(k).value(v);
-  j.end_object();
-  j.end_object();
+  j["grip_particles_top"] = test.rig.top_grip.size();
+  j["grip_particles_bottom"] = test.rig.bottom_grip.size();
+  j["grip_depth_m"] = test.rig.grip_depth;
+  j["free_length_m"] = test.rig.free_length;
+  j["stop_reason"] = std::string(lab::to_string(why));
+  j["tensile_cracks"] = log.tensile;
+  j["shear_cracks"] = log.shear;
+  j["pre_peak_tensile_cracks"] = pre_tensile;
+  j["pre_peak_shear_cracks"] = pre_shear;
+  j["ae_energy_J"] = log.energy;
+  io::json parameters = io::json::object();
+  for (const auto& [k, v] : make_options(p).values()) parameters[k] = v;
+  j["parameters"] = std::move(parameters);
 
   std::vector<vec2> x0(pk.packing.r.size());
   for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = vec2(pk.packing.x[i], pk.packing.y[i]);
@@ -228,12 +228,12 @@ int run(parameters& p) {
       out / "crack_map.svg",
       io::crack_map_svg(log.cracks, so.width, so.height, curve[ip].step,
                         "Tension test cracks (tensile filled, shear open)", &x0, &pk.packing.r));
-  io::write_file_atomically(out / "summary.json", j.str());
+  io::write_json_file(out / "summary.json", j);
   std::fprintf(stderr,
                "wrote %s/{curve.csv,cracks.csv,summary.json,crack_map.svg,"
                "force_displacement.svg}\n",
                p.out.c_str());
-  std::printf("%s\n", j.str().c_str());
+  std::printf("%s\n", io::json_text(j).c_str());
   return 0;
 }
 

@@ -12,6 +12,7 @@
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
+#include <rockdem/io/number.hpp>
 #include <rockdem/io/options.hpp>
 #include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
@@ -29,6 +30,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -37,7 +39,7 @@ using namespace rockdem;
 namespace fs = std::filesystem;
 using M = paper_model;
 
-// ---- the paper's numbers (/work/shared/reference/aspo-diorite.json: Tables 1-4) ---------------
+// ---- the paper's numbers (Shimizu et al. 2010, Tables 1-4) --------------------------------------
 
 struct lab_values {
   double ucs = 195.1, E = 67.4, nu = 0.27, tensile = 15.5;  // Table 1 (radial control)
@@ -243,6 +245,7 @@ struct ucs_run {
   std::vector<bond::crack> cracks;
   double width = 0, height = 0, wall = 0;
   std::uint64_t steps = 0, rerun_steps = 0;
+  std::uint64_t interval = 0;  ///< steps between control revisions (lab::rollback_interval)
   std::string failure;
   band_measure band;
   specimen::packing_stats stats{};
@@ -284,6 +287,7 @@ ucs_run run_ucs_once(const lab::paper_parameters& p, const std::string& control,
   u.wall = o.wall_seconds;
   u.steps = o.test.sim.st.step;
   u.rerun_steps = o.test.rig.rerun_steps;
+  u.interval = o.interval;
   u.failure = o.control_failure;
   u.stats = o.specimen.stats;
   u.r_min = o.specimen.r_min;
@@ -495,8 +499,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
        "at that size (expect about 10 times the time). The Brazilian disk is 96 mm across with "
        "the same particle count (section 4.2).\n"
     << "- Loading: axial control moves the top platen at 0.1 m/s; radial control is the paper's "
-       "rollback method (Fig 6) at a radial strain rate of 0.1 /s, the rate revised every 1,000 "
-       "steps with a 5% tolerance; the Brazilian platen moves at 0.05 m/s, the tension grips at "
+       "rollback method (Fig 6) at a radial strain rate of 0.1 /s, the rate revised every "
+    << b.interval
+    << " steps with a 5% tolerance; the Brazilian platen moves at 0.05 m/s, the tension grips at "
        "0.02 m/s (docs/laboratory.md, docs/laboratory-tension-brazilian.md). E and nu are the "
        "secants of section 3.1 (radial strain -0.01% to 50% of the peak).\n"
     << "- Calibration (section 3.3, Fig 7): `lab::calibrate` adjusts E_p, nu_p, sigma_c and "
@@ -853,8 +858,8 @@ std::string document(const parameters& p, const results& r, const std::string& c
   }
   const bool follows =
       std::abs(b.res.ucs / a.res.ucs - 1) < 0.05 && std::abs(b.E() / a.E() - 1) < 0.03;
-  d << "- **Radial control.** rockdem's rollback revises the platen rate every 1,000 steps (the "
-       "paper: 20,000 of its own, smaller, steps); under it the calibrated model's "
+  d << "- **Radial control.** rockdem's rollback revises the platen rate every " << b.interval
+    << " steps (the paper: 20,000 of its own, smaller, steps); under it the calibrated model's "
     << (follows ? "pre-peak curve follows the axial one" : "peak differs from the axial one")
     << " (UCS " << pct(b.res.ucs, a.res.ucs, 1) << ", E " << pct(b.E(), a.E(), 1) << "; paper "
     << pct(T3.ucs_radial, T3.ucs_axial, 1) << ", " << pct(T3.E_radial, T3.E_axial, 1) << ").";
@@ -877,7 +882,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
       << lost << " lost control (an impact at the platen speed limit), and the rest ("
       << (followed.empty() ? std::string("none") : followed)
       << ") followed a post-peak path; the paper's Fig 9b and 11b fall gradually. The radial "
-         "control is the paper's, but its interval is shorter (1,000 steps) and the radial "
+         "control is the paper's, but its interval is shorter ("
+      << b.interval
+      << " steps) and the radial "
          "strain rate (0.1 /s) far above the laboratory's, which the paper does not give for its "
          "model either.\n";
   }
@@ -906,27 +913,27 @@ void write_run(const fs::path& dir, const std::string& tag, const ucs_run& u) {
                             io::local_strain_csv(u.curve, u.local));
 }
 
-void json_run(io::json_writer& j, const std::string& key, const ucs_run& u) {
-  j.key(key).begin_object();
-  j.key("control").value(u.control);
-  j.key("ucs_MPa").value(u.res.ucs / 1e6);
-  j.key("youngs_modulus_GPa").value(u.E() / 1e9);
-  j.key("poissons_ratio").value(u.nu());
-  j.key("behaviour").value(measure::to_string(u.res.behaviour));
-  j.key("peak_step").value(u.peak_step());
-  j.key("steps").value(u.steps);
-  j.key("rerun_steps").value(u.rerun_steps);
-  j.key("wall_time_s").value(u.wall);
-  j.key("control_failure").value(u.failure);
-  j.key("post_peak_crack_energy_J").value(u.band.energy);
-  j.key("post_peak_cracks").value(u.band.cracks);
-  j.key("band_fraction").value(u.band.fraction);
-  j.key("two_band_fraction").value(u.band.two_bands);
-  j.key("band_uniform_fraction").value(u.band.uniform_fraction);
-  j.key("band_angle_deg").value(u.band.angle_deg);
-  j.key("local_axial_strain_at_peak").array(u.local[u.res.peak]);
-  j.key("local_axial_strain_at_end").array(u.local.back());
-  j.end_object();
+io::json json_run(const ucs_run& u) {
+  io::json j = io::json::object();
+  j["control"] = u.control;
+  j["ucs_MPa"] = u.res.ucs / 1e6;
+  j["youngs_modulus_GPa"] = u.E() / 1e9;
+  j["poissons_ratio"] = u.nu();
+  j["behaviour"] = measure::to_string(u.res.behaviour);
+  j["peak_step"] = u.peak_step();
+  j["steps"] = u.steps;
+  j["rerun_steps"] = u.rerun_steps;
+  j["wall_time_s"] = u.wall;
+  j["control_failure"] = u.failure;
+  j["post_peak_crack_energy_J"] = u.band.energy;
+  j["post_peak_cracks"] = u.band.cracks;
+  j["band_fraction"] = u.band.fraction;
+  j["two_band_fraction"] = u.band.two_bands;
+  j["band_uniform_fraction"] = u.band.uniform_fraction;
+  j["band_angle_deg"] = u.band.angle_deg;
+  j["local_axial_strain_at_peak"] = u.local[u.res.peak];
+  j["local_axial_strain_at_end"] = u.local.back();
+  return j;
 }
 
 int run(parameters& p, io::options& opts, const std::string& command) {
@@ -1058,60 +1065,54 @@ int run(parameters& p, io::options& opts, const std::string& command) {
     write_run(out, "case" + std::to_string(c.paper->number) + "_axial", c.axial);
     write_run(out, "case" + std::to_string(c.paper->number) + "_radial", c.radial);
   }
-  io::json_writer j;
-  j.begin_object();
-  json_run(j, "table2_axial", r.t2_axial);
-  json_run(j, "table2_radial", r.t2_radial);
-  j.key("table2_brazilian_MPa").value(r.t2_brazilian / 1e6);
-  j.key("table2_tension_MPa").value(r.t2_tension / 1e6);
-  j.key("calibration").begin_object();
-  lab::write_json_members(j, r.cal, r.targets);
-  j.end_object();
-  json_run(j, "case1_axial", r.c1_axial);
-  json_run(j, "case1_radial", r.c1_radial);
-  j.key("case1_brazilian_MPa").value(r.c1_brazilian / 1e6);
-  j.key("case1_tension_MPa").value(r.c1_tension / 1e6);
-  j.key("seeds").begin_object();
-  j.key("seeds").array(r.seeds);
-  j.key("runs").begin_array();
-  for (const auto& m : r.seed_runs) lab::write_json(j, m);
-  j.end_array();
+  io::json j = io::json::object();
+  j["table2_axial"] = json_run(r.t2_axial);
+  j["table2_radial"] = json_run(r.t2_radial);
+  j["table2_brazilian_MPa"] = r.t2_brazilian / 1e6;
+  j["table2_tension_MPa"] = r.t2_tension / 1e6;
+  io::json calibration = io::json::object();
+  lab::add_json_members(calibration, r.cal, r.targets);
+  j["calibration"] = std::move(calibration);
+  j["case1_axial"] = json_run(r.c1_axial);
+  j["case1_radial"] = json_run(r.c1_radial);
+  j["case1_brazilian_MPa"] = r.c1_brazilian / 1e6;
+  j["case1_tension_MPa"] = r.c1_tension / 1e6;
+  io::json seeds = io::json::object();
+  seeds["seeds"] = r.seeds;
+  seeds["runs"] = io::json::array();
+  for (const auto& m : r.seed_runs) seeds["runs"].push_back(lab::to_json(m));
   const lab::macro_statistics st = lab::statistics(r.seed_runs);
-  j.key("mean");
-  lab::write_json(j, st.mean);
-  j.key("deviation");
-  lab::write_json(j, st.deviation);
-  j.end_object();
-  j.key("table4").begin_array();
+  seeds["mean"] = lab::to_json(st.mean);
+  seeds["deviation"] = lab::to_json(st.deviation);
+  j["seeds"] = std::move(seeds);
+  io::json table4 = io::json::array();
   for (const auto& c : r.cases) {
-    j.begin_object();
-    j.key("case").value(c.paper->number);
-    j.key("strength_ratio").value(c.paper->ratio);
-    j.key("calibration").begin_object();
+    io::json e = io::json::object();
+    e["case"] = c.paper->number;
+    e["strength_ratio"] = c.paper->ratio;
     lab::calibration_targets t = r.targets;
     t.poissons_ratio.enabled = t.tensile_strength.enabled = false;
-    lab::write_json_members(j, c.cal, t);
-    j.end_object();
-    j.key("tensile_strength_MPa").value(c.tensile / 1e6);
-    json_run(j, "axial", c.axial);
-    json_run(j, "radial", c.radial);
-    j.end_object();
+    io::json cal = io::json::object();
+    lab::add_json_members(cal, c.cal, t);
+    e["calibration"] = std::move(cal);
+    e["tensile_strength_MPa"] = c.tensile / 1e6;
+    e["axial"] = json_run(c.axial);
+    e["radial"] = json_run(c.radial);
+    table4.push_back(std::move(e));
   }
-  j.end_array();
+  j["table4"] = std::move(table4);
   if (r.paper_size > 0) {
-    j.key("paper_size").begin_object();
-    j.key("particles").value(r.paper_size);
-    json_run(j, "table2_axial", r.paper_size_t2);
-    j.key("calibrated");
-    lab::write_json(j, r.paper_size_c1);
-    j.end_object();
+    io::json ps = io::json::object();
+    ps["particles"] = r.paper_size;
+    ps["table2_axial"] = json_run(r.paper_size_t2);
+    ps["calibrated"] = lab::to_json(r.paper_size_c1);
+    j["paper_size"] = std::move(ps);
   }
-  j.key("wall_time_s").value(r.seconds);
-  j.key("settings").begin_object();
-  for (const auto& [k, v] : opts.values()) j.key(k).value(v);
-  j.end_object();
-  j.end_object();
-  io::write_file_atomically(out / "summary.json", j.str());
+  j["wall_time_s"] = r.seconds;
+  io::json settings = io::json::object();
+  for (const auto& [k, v] : opts.values()) settings[k] = v;
+  j["settings"] = std::move(settings);
+  io::write_json_file(out / "summary.json", j);
 
   // Figures.
   const std::string n = std::to_string(r.c1_axial.stats.particles) + " disks";

@@ -1,7 +1,8 @@
 // libFuzzer target: the example programs' input readers (io/options.hpp). The first byte picks
 // what the rest is fed to:
-//   0  parse_json_object: a flat JSON object, which, when accepted, must come out of json_writer
-//      and back in as the same object (keys, order, strings, and doubles bit for bit);
+//   0  parse_json_object: a flat JSON object, which, when accepted, must come out of io::json
+//      (json_text, compact and indented) and back in as the same object (keys, order, strings,
+//      and doubles bit for bit);
 //   1  options::apply_config: a config file for a table of every kind of parameter;
 //   2  options::parse: a command line, arguments separated by NUL bytes (--config excluded: it
 //      would read files of this machine).
@@ -62,21 +63,17 @@ void json_round_trip(std::string_view text) {
   for (const auto& [k, v] : o)
     if (const double* d = std::get_if<double>(&v); d && !std::isfinite(*d))
       fail("a non-finite number was accepted", k);
+  io::json j = io::json::object();
+  for (const auto& m : o) std::visit([&](const auto& x) { j[m.first] = x; }, m.second);
   for (const int indent : {0, 2}) {
-    io::json_writer w(indent);
-    w.begin_object();
-    for (const auto& [k, v] : o) {
-      w.key(k);
-      std::visit([&](const auto& x) { w.value(x); }, v);
-    }
-    w.end_object();
+    const std::string text = io::json_text(j, indent);
     io::json_object back;
     try {
-      back = io::parse_json_object(w.str(), "written");
+      back = io::parse_json_object(text, "written");
     } catch (const rockdem::parameter_error& e) {
-      fail("json_writer's output is refused", e.what());
+      fail("json_text's output is refused", e.what());
     }
-    if (back.size() != o.size()) fail("round trip changed the key count", w.str());
+    if (back.size() != o.size()) fail("round trip changed the key count", text);
     for (std::size_t i = 0; i < o.size(); ++i)
       if (back[i].first != o[i].first || !same(back[i].second, o[i].second))
         fail("round trip changed a member", o[i].first);

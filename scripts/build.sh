@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-packages=(cmake g++ make libeigen3-dev libboost-dev doctest-dev libbenchmark-dev)
+packages=(cmake g++ make libeigen3-dev nlohmann-json3-dev libboost-dev doctest-dev
+  libbenchmark-dev)
 
 installed() { dpkg -s "$1" 2>/dev/null | grep -q '^Status: install ok installed'; }
 

@@ -1,7 +1,13 @@
 #pragma once
 /// @file
-/// @brief Umbrella header: the core, the laboratory and the writers (Eigen and the standard
-/// library only; the Boost.Odeint adapter, integrate/external/odeint.hpp, is separate).
+/// @brief Umbrella header: the engine and the laws (particles, shapes, bonds, contacts, damping,
+/// integration, neighbour search, platens, controllers, gauges, observers, the simulation, the
+/// packing) and the laboratory tests (UCS, Brazilian, tension), on Eigen and the standard
+/// library only (target rockdem::rockdem). Included on their own: the file formats and plots,
+/// io/*.hpp (target rockdem::io, which adds nlohmann_json), the laboratory headers that read or
+/// write files (lab/ucs_checkpoint.hpp, lab/paper_parameters.hpp and lab/paper_ucs.hpp, with
+/// their config options and checkpoints; lab/summary.hpp, lab/calibration.hpp, with JSON), and
+/// the Boost.Odeint adapter, integrate/external/odeint.hpp.
 
 #include "rockdem/bond/none.hpp"
 #include "rockdem/bond/timoshenko_beam.hpp"
@@ -21,19 +27,16 @@
 #include "rockdem/damping/local_cundall.hpp"
 #include "rockdem/damping/none.hpp"
 #include "rockdem/integrate/leapfrog.hpp"
-#include "rockdem/io/atomic_file.hpp"
-#include "rockdem/io/checkpoint.hpp"
-#include "rockdem/io/csv.hpp"
-#include "rockdem/io/json.hpp"
-#include "rockdem/io/options.hpp"
-#include "rockdem/io/svg.hpp"
-#include "rockdem/io/vtk.hpp"
+#include "rockdem/lab/brazilian.hpp"
+#include "rockdem/lab/observed.hpp"
 #include "rockdem/lab/rig.hpp"
+#include "rockdem/lab/tension.hpp"
 #include "rockdem/lab/ucs.hpp"
 #include "rockdem/measure/curve.hpp"
 #include "rockdem/measure/gauges.hpp"
 #include "rockdem/neighbor/pairs.hpp"
 #include "rockdem/observe/crack_log.hpp"
+#include "rockdem/observe/energy_audit.hpp"
 #include "rockdem/shape/disk.hpp"
 #include "rockdem/sim/build.hpp"
 #include "rockdem/sim/energy.hpp"

@@ -1,10 +1,10 @@
 # Runs the consumer project in tests/consumer against this rockdem (ctest consumer.<MODE>).
 #   cmake -DMODE=find_package|add_subdirectory -DROCKDEM_SOURCE_DIR=... -DROCKDEM_BINARY_DIR=...
 #         -DCONSUMER_SOURCE_DIR=... -DWORK_DIR=... [-DCONFIG=...] [-DGENERATOR=...]
-#         [-DCXX_COMPILER=...] [-DEigen3_DIR=...] -P run.cmake
+#         [-DCXX_COMPILER=...] [-DEigen3_DIR=...] [-Dnlohmann_json_DIR=...] -P run.cmake
 # find_package:     install ROCKDEM_BINARY_DIR into WORK_DIR/prefix, build the consumer against it.
 # add_subdirectory: build the consumer with add_subdirectory(ROCKDEM_SOURCE_DIR).
-# Either way the consumer's app must run and return 0.
+# Either way the consumer's programs, app and app_io, must run and return 0.
 cmake_minimum_required(VERSION 3.21)
 
 foreach(var IN ITEMS MODE ROCKDEM_SOURCE_DIR ROCKDEM_BINARY_DIR CONSUMER_SOURCE_DIR WORK_DIR)
@@ -36,6 +36,9 @@ endif()
 if(Eigen3_DIR)
   list(APPEND configure_args -DEigen3_DIR=${Eigen3_DIR})
 endif()
+if(nlohmann_json_DIR)
+  list(APPEND configure_args -Dnlohmann_json_DIR=${nlohmann_json_DIR})
+endif()
 
 if(MODE STREQUAL "find_package")
   set(prefix ${WORK_DIR}/prefix)
@@ -51,6 +54,9 @@ endif()
 run_step("configure" ${CMAKE_COMMAND} ${configure_args})
 run_step("build" ${CMAKE_COMMAND} --build ${build_dir} --config ${CONFIG})
 
-find_program(app NAMES app PATHS ${build_dir} ${build_dir}/${CONFIG} NO_DEFAULT_PATH REQUIRED)
-run_step("running app" ${app})
+foreach(program IN ITEMS app app_io)
+  find_program(${program}_path NAMES ${program} PATHS ${build_dir} ${build_dir}/${CONFIG}
+               NO_DEFAULT_PATH REQUIRED)
+  run_step("running ${program}" ${${program}_path})
+endforeach()
 message(STATUS "consumer.${MODE}: ok")

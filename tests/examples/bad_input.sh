@@ -271,10 +271,10 @@ for prog in "${programs[@]}"; do
     "${out[@]}" --config "$f/dir.json"
   run_case "--config empty" "$f/empty.json:1:1: empty config" "${out[@]}" --config "$f/empty.json"
   run_case "--config blank" "$f/blank.json:3:1: empty config" "${out[@]}" --config "$f/blank.json"
-  run_case "--config truncated" "$f/truncated.json:1:|truncated" "${out[@]}" \
+  run_case "--config truncated" "$f/truncated.json:1:|unexpected end of input" "${out[@]}" \
     --config "$f/truncated.json"
-  run_case "--config trailing comma" "$f/trailing-comma.json:1:|truncated" "${out[@]}" \
-    --config "$f/trailing-comma.json"
+  run_case "--config trailing comma" "$f/trailing-comma.json:1:|unexpected end of input" \
+    "${out[@]}" --config "$f/trailing-comma.json"
   run_case "--config an array" "$f/array.json:1:1: expected '{'" "${out[@]}" \
     --config "$f/array.json"
   run_case "--config binary" "$f/binary.json:1:1: expected '{'" "${out[@]}" \
@@ -285,7 +285,7 @@ for prog in "${programs[@]}"; do
     --config "$f/unknown.json"
   run_case "--config a string for a number" \
     "$f/string.json: key \"$first_numeric\" must be a number" "${out[@]}" --config "$f/string.json"
-  run_case "--config nan" "$f/nan.json:1:|expected a number" "${out[@]}" --config "$f/nan.json"
+  run_case "--config nan" "$f/nan.json:1:|invalid literal" "${out[@]}" --config "$f/nan.json"
   run_case "--config 1e999" "$f/huge.json:1:|beyond the range of a double" "${out[@]}" \
     --config "$f/huge.json"
   run_case "--config duplicate key" "$f/twice.json:1:|appears twice" "${out[@]}" \

@@ -18,6 +18,7 @@
 #include "rockdem/damping/none.hpp"
 #include "rockdem/io/atomic_file.hpp"
 #include "rockdem/lab/ucs.hpp"
+#include "rockdem/lab/ucs_checkpoint.hpp"
 #include "rockdem/sim/build.hpp"
 
 #include <doctest/doctest.h>

@@ -127,7 +127,17 @@ TEST_CASE("parse_json_object: flat objects in file order, every JSON number form
   CHECK(std::get<bool>(o[3].second) == true);
   CHECK(std::get<bool>(o[4].second) == false);
   CHECK(std::get<double>(o[5].second) == 100.0);
-  CHECK(std::signbit(std::get<double>(o[6].second)));
+  CHECK(std::signbit(std::get<double>(o[6].second)));  // -0 stays negative
+  // \u escapes (UTF-16 pairs too) come out as UTF-8; integers past 2^53 and 2^64 are read as
+  // std::from_chars reads their text, to the nearest double.
+  const io::json_object u =
+      io::parse_json_object(R"({"s": "\u0041\u00e9\ud83d\ude00", "big": 9007199254740993, "huge": )"
+                            R"(18446744073709551617, "tiny": 4.9e-324})");
+  REQUIRE(u.size() == 4);
+  CHECK(std::get<std::string>(u[0].second) == "A\xc3\xa9\xf0\x9f\x98\x80");
+  CHECK(std::get<double>(u[1].second) == 9007199254740992.0);
+  CHECK(std::get<double>(u[2].second) == 18446744073709551616.0);
+  CHECK(std::get<double>(u[3].second) == std::numeric_limits<double>::denorm_min());
   CHECK(io::parse_json_object("{}").empty());
   CHECK(io::parse_json_object(" \t\r\n{ } \n").empty());
 }
@@ -142,41 +152,46 @@ TEST_CASE(
   const std::vector<bad> cases = {
       {"", "cfg.json:1:1: empty config"},
       {" \n\t ", "cfg.json:2:3: empty config"},
-      {"{", "truncated"},
-      {"{\"a\"", "truncated"},
-      {"{\"a\":", "truncated: expected a value"},
-      {"{\"a\": 1", "truncated: expected '}'"},
-      {"{\"a\": 1,", "truncated"},
-      {"{\"a\": 1,}", "expected '\"', found '}'"},
-      {"{\"a", "truncated string"},
-      {"{\"a\\", "truncated escape"},
+      {"{", "cfg.json:1:2: syntax error while parsing object key - unexpected end of input"},
+      {"{\"a\"", "unexpected end of input; expected ':'"},
+      {"{\"a\":", "cfg.json:1:6: syntax error while parsing value - unexpected end of input"},
+      {"{\"a\": 1", "unexpected end of input; expected '}'"},
+      {"{\"a\": 1,", "unexpected end of input; expected string literal"},
+      {"{\"a\": 1,}", "unexpected '}'; expected string literal"},
+      {"{\"a", "invalid string: missing closing quote"},
+      {"{\"a\\", "invalid string: forbidden character after backslash"},
       {"[1]", "expected '{', found '['"},
-      {"{\"a\": {\"b\": 1}}", "nested objects and arrays are not supported"},
+      {"1", "cfg.json:1:1: expected '{', found '1'"},
+      {"{\"a\": {\"b\": 1}}", "cfg.json:1:7: nested objects and arrays are not supported"},
       {"{\"a\": [1]}", "nested objects and arrays are not supported"},
-      {"{\"a\": nan}", "expected a number, a string, true or false"},
-      {"{\"a\": NaN}", "expected a number, a string, true or false"},
-      {"{\"a\": Infinity}", "expected a number, a string, true or false"},
-      {"{\"a\": -Infinity}", "expected a number, a string, true or false"},
-      {"{\"a\": null}", "expected a number, a string, true or false"},
-      {"{\"a\": tru}", "expected a number, a string, true or false"},
+      {"{\"a\": nan}", "invalid literal"},
+      {"{\"a\": NaN}", "invalid literal"},
+      {"{\"a\": Infinity}", "invalid literal"},
+      {"{\"a\": -Infinity}", "invalid number; expected digit after '-'"},
+      {"{\"a\": null}", "cfg.json:1:7: expected a number, a string, true or false"},
+      {"{\"a\": tru}", "invalid literal"},
       {"{\"a\": 1e999}", "cfg.json:1:7: the number 1e999 is beyond the range of a double"},
       {"{\"a\": -1e999}", "the number -1e999 is beyond the range of a double"},
-      {"{\"a\": 1e-999}", "the number 1e-999 is beyond the range of a double"},
-      {"{\"a\": 1.2.3}", "expected a number"},
-      {"{\"a\": -}", "expected a number"},
-      {"{\"a\": 1x}", "expected '}', found 'x'"},
-      {"{\"a\": \"\\u0041\"}", "unsupported escape \\u"},
-      {"{\"a\": \"tab\there\"}", "control character in a string"},
-      {std::string("{\"a\": \"nul\0\"}", 13), "control character in a string"},
-      {"{\"a\": 1} x", "unexpected text after the closing brace"},
+      {"{\"a\": 1e-999}", "cfg.json:1:7: the number 1e-999 is beyond the range of a double"},
+      {"{\"a\": 1.2.3}", "invalid literal; last read: '1.2.'"},
+      {"{\"a\": -}", "invalid number"},
+      {"{\"a\": 1x}", "invalid literal; last read: '1x'; expected '}'"},
+      {"{\"a\": 01}", "unexpected number literal; expected '}'"},
+      {"{\"a\": \"\\ud800\"}", "surrogate"},  // half of a UTF-16 pair
+      {"{\"a\": \"\xff\"}", "ill-formed UTF-8 byte"},
+      {"{\"a\": \"tab\there\"}", "control character U+0009 (HT) must be escaped"},
+      {std::string("{\"a\": \"nul\0\"}", 13), "control character U+0000 (NUL) must be escaped"},
+      {"{\"a\": 1} x", "cfg.json:1:10: unexpected text after the closing brace"},
       {"{\"a\": 1}}", "unexpected text after the closing brace"},
-      {"{\"a\": 1, \"a\": 2}", "key \"a\" appears twice"},
-      {"{a: 1}", "expected '\"', found 'a'"},
-      {"{'a': 1}", "expected '\"', found '''"},
-      {"{\"a\" 1}", "expected ':', found '1'"},
+      {"{\"a\": 1, \"a\": 2}", "cfg.json:1:13: key \"a\" appears twice"},
+      {"{\"a\": 1, \"b\": 2, \"a\": 3}", "key \"a\" appears twice"},
+      {"{a: 1}", "invalid literal; last read: '{a'; expected string literal"},
+      {"{'a': 1}", "invalid literal; last read: '{''; expected string literal"},
+      {"{\"a\" 1}", "unexpected number literal; expected ':'"},
       {"\xef\xbb\xbf{}", "expected '{', found '\xef'"},  // a UTF-8 byte-order mark
-      {std::string("{\x01}", 3), "expected '\"', found '\\x01'"},
-      {"{\n  \"a\": 1,\n  \"b\": x\n}", "cfg.json:3:8: expected a number"},
+      {std::string("{\x01}", 3), "last read: '{<U+0001>'; expected string literal"},
+      {"{\"a\": \x7f}", "last read: '\"a\": \\x7f'"},  // DEL, escaped for the one line
+      {"{\n  \"a\": 1,\n  \"b\": x\n}", "cfg.json:3:8: syntax error while parsing value"},
   };
   for (const bad& b : cases) {
     CAPTURE(b.text);
@@ -189,7 +204,7 @@ TEST_CASE("parse_json_object: a key or source with control characters is quoted 
   check_message(refusal([] { io::parse_json_object("{\"a\\nb\": 1, \"a\\nb\": 2}", "x"); }),
                 {"key \"a\\nb\" appears twice"});
   check_message(refusal([] { io::parse_json_object("{", "dir\nname/cfg.json"); }),
-                {"dir\\nname/cfg.json:1:2: truncated"});
+                {"dir\\nname/cfg.json:1:2: syntax error"});
   CHECK(io::detail::printable("a\tb\r\n\x7f\\\x01 \xc3\xa9") ==
         "a\\tb\\r\\n\\x7f\\\\\\x01 \xc3\xa9");
 }
@@ -321,8 +336,12 @@ TEST_CASE("options: bad config files are refused with one line naming the file a
   const std::vector<bad> cases = {
       {"empty.json", "", {"empty.json:1:1: empty config"}},
       {"blank.json", "\n\n", {"blank.json:3:1: empty config"}},
-      {"truncated.json", R"({"ratio": 0.1, "count": 6)", {"truncated.json:1:26: truncated"}},
-      {"half-key.json", R"({"ratio": 0.1, "cou)", {"half-key.json:1:20: truncated string"}},
+      {"truncated.json",
+       R"({"ratio": 0.1, "count": 6)",
+       {"truncated.json:1:26: syntax error", "unexpected end of input"}},
+      {"half-key.json",
+       R"({"ratio": 0.1, "cou)",
+       {"half-key.json:1:20: syntax error", "missing closing quote"}},
       {"garbage.bin",
        std::string("\x7f"
                    "ELF\x02\x01\x01\0\0",

@@ -1,10 +1,11 @@
-// Tests of the text writers (io/json.hpp, io/csv.hpp, io/svg.hpp, io/vtk.hpp): every double
-// read back from CSV, JSON and VTK is the double written (bit for bit, over random bit
-// patterns too); JSON escaping, nesting and misuse; every SVG figure is well-formed XML (a
-// small tag-stack parser below), draws one circle per crack in the right panel and group, and
-// survives empty inputs; VTK counts agree with the data.
+// Tests of the text writers (io/number.hpp, io/json.hpp, io/csv.hpp, io/svg.hpp, io/vtk.hpp):
+// every double read back from CSV, JSON and VTK is the double written (bit for bit, over random
+// bit patterns too); JSON escaping, key order, nesting, non-finite numbers as null, and misuse;
+// every SVG figure is well-formed XML (a small tag-stack parser below), draws one circle per
+// crack in the right panel and group, and survives empty inputs; VTK counts agree with the data.
 #include "rockdem/io/csv.hpp"
 #include "rockdem/io/json.hpp"
+#include "rockdem/io/number.hpp"
 #include "rockdem/io/svg.hpp"
 #include "rockdem/io/vtk.hpp"
 
@@ -15,6 +16,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <random>
@@ -371,100 +373,96 @@ TEST_CASE("local_strain_csv: step, stress and the nine regions; sizes must match
 
 // ---- JSON ----------------------------------------------------------------------------------
 
-TEST_CASE("json_writer: escaping of quotes, backslashes and control characters") {
-  rockdem::io::json_writer j(0);
-  j.value(std::string_view("a\"b\\c/\n\t\r\b\f\x01\x1f \xC3\xA9"));
-  CHECK(j.str() == R"("a\"b\\c/\n\t\r\b\f\u0001\u001f )"
-                   "\xC3\xA9\"");
-  rockdem::io::json_writer k(0);
-  k.begin_object().member("we\"ird\nkey", "v").end_object();
-  CHECK(k.str() == R"({"we\"ird\nkey":"v"})");
+TEST_CASE("json_text: escaping of quotes, backslashes and control characters; invalid UTF-8") {
+  using rockdem::io::json;
+  using rockdem::io::json_text;
+  CHECK(json_text(json("a\"b\\c/\n\t\r\b\f\x01\x1f \xC3\xA9"), 0) ==
+        R"("a\"b\\c/\n\t\r\b\f\u0001\u001f )"
+        "\xC3\xA9\"");
+  json k = json::object();
+  k["we\"ird\nkey"] = "v";
+  CHECK(json_text(k, 0) == R"({"we\"ird\nkey":"v"})");
+  // A byte sequence that is not UTF-8 (a Latin-1 path) is written with U+FFFD, not refused.
+  CHECK(json_text(json("caf\xE9"), 0) == "\"caf\xEF\xBF\xBD\"");
 }
 
-TEST_CASE("json_writer: nesting, compact and indented") {
-  const auto build = [](rockdem::io::json_writer& j) {
-    j.begin_object()
-        .member("ucs_MPa", 195.47)
-        .member("count", std::uint64_t{9457})
-        .member("class_II", true)
-        .member("missing", nullptr)
-        .member("nan", std::numeric_limits<double>::quiet_NaN())
-        .member("inf", -std::numeric_limits<double>::infinity())
-        .key("strains")
-        .array(std::array<double, 3>{0.1, -2e-4, 3.0})
-        .key("runs")
-        .begin_array()
-        .begin_object()
-        .member("name", "axial")
-        .end_object()
-        .begin_array()
-        .end_array()
-        .end_array()
-        .key("empty")
-        .begin_object()
-        .end_object()
-        .end_object();
-  };
-  rockdem::io::json_writer compact(0);
-  build(compact);
-  CHECK(compact.complete());
-  CHECK(compact.str() ==
+TEST_CASE("json_text: insertion order, nesting, non-finite as null, compact and indented") {
+  using rockdem::io::json;
+  json j = json::object();
+  j["ucs_MPa"] = 195.47;
+  j["count"] = std::uint64_t{9457};
+  j["class_II"] = true;
+  j["missing"] = nullptr;
+  j["nan"] = std::numeric_limits<double>::quiet_NaN();
+  j["inf"] = -std::numeric_limits<double>::infinity();
+  j["strains"] = std::array<double, 3>{0.1, -2e-4, 3.0};
+  json run = json::object();
+  run["name"] = "axial";
+  j["runs"] = json::array({run, json::array()});
+  j["empty"] = json::object();
+  j["a_last"] = -0.0;  // after "empty": the order is the insertion order, not the alphabet
+  CHECK(rockdem::io::json_text(j, 0) ==
         R"({"ucs_MPa":195.47,"count":9457,"class_II":true,"missing":null,"nan":null,)"
-        R"("inf":null,"strains":[0.1,-2e-04,3],"runs":[{"name":"axial"},[]],"empty":{}})");
-  rockdem::io::json_writer pretty(2);
-  build(pretty);
-  CHECK(pretty.str() == R"({
+        R"("inf":null,"strains":[0.1,-0.0002,3.0],"runs":[{"name":"axial"},[]],"empty":{},)"
+        R"("a_last":-0.0})");
+  CHECK(rockdem::io::json_text(j) == R"({
   "ucs_MPa": 195.47,
   "count": 9457,
   "class_II": true,
   "missing": null,
   "nan": null,
   "inf": null,
-  "strains": [0.1, -2e-04, 3],
+  "strains": [
+    0.1,
+    -0.0002,
+    3.0
+  ],
   "runs": [
     {
       "name": "axial"
     },
     []
   ],
-  "empty": {}
+  "empty": {},
+  "a_last": -0.0
 })");
 }
 
-TEST_CASE("json_writer: doubles read back exactly") {
-  rockdem::io::json_writer j(0);
-  j.array(awkward);
-  std::string s = j.str();
+TEST_CASE("json_text: doubles read back exactly (random bit patterns), integers exactly") {
+  using rockdem::io::json;
+  std::vector<double> values = awkward;
+  std::mt19937_64 g(7);
+  while (values.size() < 20000) {
+    const double v = std::bit_cast<double>(g());
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  const std::string s = rockdem::io::json_text(json(values), 0);
   REQUIRE(s.front() == '[');
   REQUIRE(s.back() == ']');
   const auto f = split(std::string_view(s).substr(1, s.size() - 2), ',');
-  REQUIRE(f.size() == awkward.size());
-  for (std::size_t i = 0; i < f.size(); ++i) CHECK(same_bits(parse_double(f[i]), awkward[i]));
+  REQUIRE(f.size() == values.size());
+  for (std::size_t i = 0; i < f.size(); ++i) REQUIRE(same_bits(parse_double(f[i]), values[i]));
+  const json back = json::parse(s);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    REQUIRE(same_bits(back[i].get<double>(), values[i]));
+  CHECK(rockdem::io::json_text(json(std::uint64_t{18446744073709551615u})) ==
+        "18446744073709551615");
+  CHECK(rockdem::io::json_text(json(std::int64_t{-9223372036854775807 - 1})) ==
+        "-9223372036854775808");
 }
 
-TEST_CASE("json_writer: misuse throws instead of writing bad JSON") {
-  using rockdem::io::json_writer;
-  {
-    json_writer j;
-    CHECK_THROWS_AS(j.key("k"), std::logic_error);  // a key outside an object
-  }
-  {
-    json_writer j;
-    j.begin_object();
-    CHECK_THROWS_AS(j.value(1.0), std::logic_error);   // a value without a key
-    CHECK_THROWS_AS(j.end_array(), std::logic_error);  // the wrong closer
-    j.key("a");
-    CHECK_THROWS_AS(j.key("b"), std::logic_error);      // two keys in a row
-    CHECK_THROWS_AS(j.end_object(), std::logic_error);  // a key without a value
-    CHECK_FALSE(j.complete());
-    CHECK_THROWS_AS((void)j.str(), std::logic_error);
-  }
-  {
-    json_writer j;
-    j.value(1);
-    CHECK_THROWS_AS(j.value(2), std::logic_error);  // a second top-level value
-    CHECK(j.str() == "1");
-  }
+TEST_CASE("io::json: misuse throws instead of writing bad JSON; write_json_file") {
+  using rockdem::io::json;
+  json a = json::array();
+  CHECK_THROWS_AS(a["key"] = 1, json::type_error);  // a key in an array
+  json o = json::object();
+  CHECK_THROWS_AS(o.push_back(1), json::type_error);  // a value without a key in an object
+  o["k"] = "v";
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("rockdem-writers-" + std::to_string(std::random_device{}()) + ".json");
+  rockdem::io::write_json_file(path, o);
+  CHECK(rockdem::io::read_file(path) == "{\n  \"k\": \"v\"\n}\n");
+  std::filesystem::remove(path);
 }
 
 // ---- SVG -----------------------------------------------------------------------------------

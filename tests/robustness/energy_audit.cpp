@@ -289,17 +289,16 @@ TEST_CASE("run_paper_ucs with energy_audit = 1: the same run, its balance in sum
                             << r.max_relative_residual);
   CHECK(r.last.step + l.record_every >= audited.test.sim.st.step);
   CHECK(r.max_relative_residual < 0.01);
-  io::json_writer j;
-  j.begin_object();
+  io::json j = io::json::object();
   lab::summarize_energy_audit(j, r);
-  j.end_object();
-  const std::string text = j.str();
+  const std::string text = io::json_text(j);
   for (const char* key :
        {"\"energy_audit\"", "\"platen_work_J\"", "\"strain_J\"", "\"kinetic_J\"", "\"damping_J\"",
         "\"friction_J\"", "\"crack_release_J\"", "\"max_relative_residual\""})
     CHECK(text.find(key) != std::string::npos);
-  CHECK(text.find("\"platen_work_J\": " + io::format_number(r.last.platen_work)) !=
-        std::string::npos);
-  CHECK(text.find("\"max_relative_residual\": " + io::format_number(r.max_relative_residual)) !=
-        std::string::npos);
+  // The text reads back as the very numbers of the report.
+  const io::json back = io::json::parse(text).at("energy_audit");
+  CHECK(back.at("platen_work_J").get<double>() == r.last.platen_work);
+  CHECK(back.at("max_relative_residual").get<double>() == r.max_relative_residual);
+  CHECK(back.at("max_residual_step").get<std::uint64_t>() == r.max_residual_step);
 }

@@ -5,6 +5,12 @@
 // fails to compile.
 #include <rockdem/rockdem.hpp>
 
+// The umbrella is the engine and the laws, on Eigen and the standard library: the file formats
+// (io/*.hpp, target rockdem::io with nlohmann_json) are included on their own.
+#ifdef INCLUDE_NLOHMANN_JSON_HPP_
+#error "rockdem/rockdem.hpp includes nlohmann/json.hpp: io headers are not for the umbrella"
+#endif
+
 #include <doctest/doctest.h>
 
 namespace rockdem_test {

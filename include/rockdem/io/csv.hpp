@@ -3,7 +3,7 @@
 /// @brief CSV tables of a test: the stress-strain curve (Fig 9), the crack log (Fig 10) and the
 /// local strains of the nine regions (Figs 13-14). One header row, then one row per record,
 /// comma-separated, `\n` line ends, no quoting (no field contains a comma). Every double is
-/// written in its shortest round-trip form (append_number, json.hpp): read back with strtod,
+/// written in its shortest round-trip form (append_number, number.hpp): read back with strtod,
 /// std::from_chars, numpy or pandas (`float_precision="round_trip"`) it is the same double.
 ///
 /// Units are in the column names. Stresses are in MPa: the Pa value divided by 1e6 and that
@@ -13,7 +13,7 @@
 
 #include "rockdem/bond/crack.hpp"
 #include "rockdem/core/error.hpp"
-#include "rockdem/io/json.hpp"
+#include "rockdem/io/number.hpp"
 #include "rockdem/measure/curve.hpp"
 
 #include <array>

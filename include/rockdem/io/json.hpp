@@ -1,257 +1,231 @@
 #pragma once
 /// @file
-/// @brief Numbers as text that read back exactly, and json_writer, a small streaming JSON
-/// builder for the summary.json files. The other text writers (csv.hpp, vtk.hpp) share the
-/// number format defined here. Nothing here touches a file: the caller writes the string, e.g.
-/// with write_file_atomically (atomic_file.hpp).
+/// @brief JSON through nlohmann::json (https://github.com/nlohmann/json; CMake target
+/// rockdem::io): `io::json`, whose objects keep their members in insertion order, for the
+/// summary.json files; json_text and write_json_file, its text; and parse_json_object, the
+/// strict reader of the flat config objects (`{"name": value, ...}`) that options.hpp reads.
 ///
 /// @code
-///   rockdem::io::json_writer j;
-///   j.begin_object()
-///       .member("ucs_MPa", 195.47)
-///       .member("behaviour", "class_II")
-///       .key("local_strain").array(std::vector<double>{1e-3, 2e-3})
-///    .end_object();
-///   write_file_atomically("summary.json", j.str());
+///   rockdem::io::json j;
+///   j["ucs_MPa"] = 195.47;
+///   j["behaviour"] = "class_II";
+///   j["local_strain"] = std::vector<double>{1e-3, 2e-3};
+///   rockdem::io::write_json_file("summary.json", j);
 /// @endcode
+///
+/// What the text holds:
+///  - a double is written in a form that reads back (strtod, std::from_chars, Python's float,
+///    parse_json_object) as the very same double, -0.0 included: nlohmann's round-trip digits
+///    (Grisu2, the shortest in nearly every case, 17 significant digits at most), with a `.0`
+///    on integral values;
+///  - NaN and the infinities, which JSON cannot spell (RFC 8259 section 6), are written as
+///    `null`, the summaries' "not measured" (e.g. a Young's modulus that a failed run has no
+///    secant for); parse_json_object refuses null, so a config file never holds one;
+///  - integers (std::int64_t, std::uint64_t, std::size_t, ...) are written exactly, in decimal;
+///  - strings are UTF-8: a byte sequence that is not valid UTF-8 (a path from the command line
+///    in another encoding) is written with U+FFFD in its place instead of making the file fail.
 
+#include "rockdem/core/error.hpp"
+#include "rockdem/io/atomic_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <charconv>
-#include <cmath>
-#include <concepts>
 #include <cstddef>
-#include <cstdint>
-#include <stdexcept>
+#include <filesystem>
+#include <iterator>
+#include <set>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace rockdem::io {
 
-/// @brief Append the shortest decimal that reads back (strtod, std::from_chars, Python's float)
-/// as the very same double: std::to_chars without a precision, which guarantees the round trip.
-/// Non-finite values come out as `inf`, `-inf` and `nan`, which strtod reads back.
-inline void append_number(std::string& out, double v) {
-  char buf[32];  // the longest shortest form, "-2.2250738585072014e-308", is 24 characters
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out += std::string_view(buf, static_cast<std::size_t>(res.ptr - buf));
+/// @brief A JSON value whose objects keep their members in insertion order, so that a summary
+/// lists its results in the order the program writes them.
+using json = nlohmann::ordered_json;
+
+/// @brief The text of `j`: `indent` spaces per level, one member or element a line (0: compact,
+/// no whitespace). Non-finite numbers become `null`, invalid UTF-8 becomes U+FFFD (file comment).
+inline std::string json_text(const json& j, int indent = 2) {
+  return j.dump(indent > 0 ? indent : -1, ' ', false, json::error_handler_t::replace);
 }
 
-/// @brief Append an integer in decimal (not bool: write bools as words where they occur).
-template <std::integral T>
-  requires(!std::same_as<T, bool>)
-inline void append_number(std::string& out, T v) {
-  char buf[24];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  // Through a string_view: GCC 12 warns (-Wrestrict, a known false positive in its
-  // std::string, GCC bug 105329) on append(first, last) here.
-  out += std::string_view(buf, static_cast<std::size_t>(res.ptr - buf));
+/// @brief Write json_text(j, indent) and a newline to `path` atomically (write_file_atomically).
+inline void write_json_file(const std::filesystem::path& path, const json& j, int indent = 2) {
+  write_file_atomically(path, json_text(j, indent) + "\n");
 }
 
-/// @brief The number as append_number writes it.
-template <class T>
-  requires std::floating_point<T> ||(std::integral<T> && !std::same_as<T, bool>)inline std::string
-      format_number(T v) {
-    std::string s;
-    append_number(s, v);
-    return s;
+/// @brief A flat JSON object: key -> number, string or bool, in file order.
+using json_value = std::variant<double, std::string, bool>;
+using json_object = std::vector<std::pair<std::string, json_value>>;
+
+namespace detail {
+
+/// @brief The config text as nlohmann's lexer reads it, one character at a time, recording how
+/// far it has read: its SAX events carry no position. At each event the lexer has read to the
+/// end of the token (a number: one character beyond, which it holds back).
+class counted_input {
+public:
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+
+  counted_input(const char* p, std::size_t* read) : p_(p), read_(read) {}
+  reference operator*() const { return *p_; }
+  counted_input& operator++() {
+    ++p_;
+    ++*read_;
+    return *this;
+  }
+  counted_input operator++(int) {
+    counted_input old = *this;
+    ++*this;
+    return old;
+  }
+  bool operator==(const counted_input& o) const { return p_ == o.p_; }
+
+private:
+  const char* p_;
+  std::size_t* read_;
+};
+
+/// @brief nlohmann's SAX interface for parse_json_object: collects the members of the one flat
+/// object, refusing what a config cannot hold (nested containers, null, a repeated key, a number
+/// beyond a double) and turning nlohmann's parse errors into `source:line:column: what`.
+class flat_object_reader {
+public:
+  flat_object_reader(std::string_view text, std::string source)
+      : s_(text), src_(std::move(source)) {}
+
+  json_object parse() {
+    std::size_t i = 0;
+    while (i < s_.size() && (s_[i] == ' ' || s_[i] == '\t' || s_[i] == '\n' || s_[i] == '\r')) ++i;
+    if (i == s_.size()) fail_at(i, "empty config (expected a JSON object)");
+    // Checked here, not by nlohmann, which would also take a byte-order mark and any value.
+    if (s_[i] != '{') fail_at(i, "expected '{', found '" + printable(s_.substr(i, 1)) + "'");
+    // Every refusal throws from a callback below; a parse that stops without one is a defect.
+    if (!json::sax_parse(counted_input(s_.data(), &read_),
+                         counted_input(s_.data() + s_.size(), &read_), this))
+      fail_at(read_, "not a flat JSON object");
+    return std::move(out_);
   }
 
-  /// @brief Append `s` as a JSON string literal, quotes included (RFC 8259 section 7): `"` and
-  /// `\` escaped, control characters as `\n`, `\t`, ... or `\u00XX`. Bytes >= 0x80 pass through
-  /// unchanged, so UTF-8 input stays UTF-8 (it is not validated).
-  inline void append_json_string(std::string& out, std::string_view s) {
-    static constexpr char hex[] = "0123456789abcdef";
-    out += '"';
-    for (const char ch : s) {
-      const auto c = static_cast<unsigned char>(ch);
-      switch (c) {
-        case '"':
-          out += "\\\"";
-          break;
-        case '\\':
-          out += "\\\\";
-          break;
-        case '\b':
-          out += "\\b";
-          break;
-        case '\f':
-          out += "\\f";
-          break;
-        case '\n':
-          out += "\\n";
-          break;
-        case '\r':
-          out += "\\r";
-          break;
-        case '\t':
-          out += "\\t";
-          break;
-        default:
-          if (c < 0x20) {
-            out += "\\u00";
-            out += hex[c >> 4];
-            out += hex[c & 0xF];
-          } else {
-            out += ch;
-          }
-      }
+  // --- nlohmann's SAX interface (a callback returning false stops the parse) ---
+  bool null() { return not_a_value(4); }
+  bool boolean(bool v) { return add(v); }
+  bool number_integer(json::number_integer_t v) { return number(static_cast<double>(v)); }
+  bool number_unsigned(json::number_unsigned_t v) { return number(static_cast<double>(v)); }
+  bool number_float(json::number_float_t v, const std::string& /*text*/) { return number(v); }
+  bool string(std::string& v) { return add(std::move(v)); }
+  bool binary(json::binary_t& /*unused*/) { return false; }  // not in JSON text
+  bool start_object(std::size_t /*unknown*/) {
+    if (depth_++ > 0) nested();
+    return true;
+  }
+  bool end_object() {
+    closed_ = --depth_ == 0;
+    return true;
+  }
+  bool start_array(std::size_t /*unknown*/) {
+    nested();
+    return false;
+  }
+  bool end_array() { return false; }
+  bool key(std::string& k) {
+    if (!seen_.insert(k).second) fail_at(read_, "key \"" + printable(k) + "\" appears twice");
+    key_ = std::move(k);
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string& token, const json::exception& e) {
+    // `position` counts the characters read, the offending one included.
+    const std::size_t at = position > 0 ? position - 1 : 0;
+    if (closed_) fail_at(at, "unexpected text after the closing brace");
+    if (e.id == 406)  // out_of_range.406: a number beyond a double, `position` its end
+      fail_at(position >= token.size() ? position - token.size() : at,
+              "the number " + printable(token) + " is beyond the range of a double");
+    // nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 5: what":
+    // the position is ours, the what is kept (its input bytes with control characters escaped).
+    std::string_view what = e.what();
+    if (const auto c = what.find(", column "); c != std::string_view::npos) {
+      if (const auto colon = what.find(": ", c); colon != std::string_view::npos)
+        what.remove_prefix(colon + 2);
     }
-    out += '"';
+    std::string line;
+    for (const char c : what)  // nlohmann writes control characters of the input as <U+XXXX>
+      line += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? printable({&c, 1})
+                                                                : std::string(1, c);
+    fail_at(at, line);
   }
 
-  /// @brief A streaming JSON builder: begin/end objects and arrays, keys and values, in document
-  /// order. Misuse (a key outside an object, a value where a key is due, closing the wrong
-  /// container, a second top-level value) throws std::logic_error at once, so a malformed
-  /// document is never produced silently.
-  ///
-  /// Doubles use append_number's round-trip form; a non-finite double, which JSON cannot spell,
-  /// is written as `null`. With `indent > 0` objects put one member per line; arrays keep their
-  /// scalars on one line (`[1, 2, 3]`) and put nested containers on their own lines. With
-  /// `indent == 0` the output is compact, without any whitespace.
-  class json_writer {
-  public:
-    /// @brief `indent`: spaces per nesting level, 0 for compact output.
-    explicit json_writer(int indent = 2) : indent_(indent < 0 ? 0 : indent) {}
+private:
+  std::string_view s_;
+  std::string src_;
+  std::size_t read_ = 0;  // characters the lexer has read (counted_input)
+  int depth_ = 0;
+  bool closed_ = false;  // the top-level object is complete
+  std::string key_;
+  std::set<std::string, std::less<>> seen_;  // a std::set: a long file stays O(n log n)
+  json_object out_;
 
-    json_writer& begin_object() { return open('{', kind::object); }
-    json_writer& end_object() { return close('}', kind::object); }
-    json_writer& begin_array() { return open('[', kind::array); }
-    json_writer& end_array() { return close(']', kind::array); }
-
-    /// @brief The key of the next member of the current object.
-    json_writer& key(std::string_view k) {
-      if (stack_.empty() || stack_.back().k != kind::object)
-        throw std::logic_error("json_writer: a key outside an object");
-      frame& f = stack_.back();
-      if (f.key_pending) throw std::logic_error("json_writer: two keys in a row");
-      if (f.count > 0) out_ += ',';
-      newline(stack_.size());
-      append_json_string(out_, k);
-      out_ += indent_ > 0 ? ": " : ":";
-      f.key_pending = true;
-      return *this;
-    }
-
-    json_writer& value(double v) {
-      before_value(false);
-      if (std::isfinite(v))
-        append_number(out_, v);
-      else
-        out_ += "null";
-      return *this;
-    }
-    template <std::integral T>
-      requires(!std::same_as<T, bool>)
-    json_writer& value(T v) {
-      before_value(false);
-      append_number(out_, v);
-      return *this;
-    }
-    json_writer& value(bool v) {
-      before_value(false);
-      out_ += v ? "true" : "false";
-      return *this;
-    }
-    json_writer& value(std::string_view s) {
-      before_value(false);
-      append_json_string(out_, s);
-      return *this;
-    }
-    json_writer& value(const char* s) { return value(std::string_view(s)); }
-    json_writer& value(const std::string& s) { return value(std::string_view(s)); }
-    json_writer& value(std::nullptr_t) {
-      before_value(false);
-      out_ += "null";
-      return *this;
-    }
-
-    /// @brief `key(k).value(v)`.
-    template <class T>
-    json_writer& member(std::string_view k, const T& v) {
-      key(k);
-      return value(v);
-    }
-
-    /// @brief A whole array of values, e.g. a std::vector<double> or std::array<double, 9>.
-    template <class Range>
-    json_writer& array(const Range& r) {
-      begin_array();
-      for (const auto& v : r) value(v);
-      return end_array();
-    }
-
-    /// @brief True once one top-level value is written and every container is closed.
-    bool complete() const { return done_ && stack_.empty(); }
-
-    /// @brief The document. Throws std::logic_error while it is incomplete.
-    const std::string& str() const {
-      if (!complete()) throw std::logic_error("json_writer: the document is incomplete");
-      return out_;
-    }
-
-  private:
-    enum class kind { object, array };
-    struct frame {
-      kind k;
-      std::size_t count = 0;     // values (object: members) written so far
-      bool key_pending = false;  // object: a key is written and its value is due
-      bool multiline = false;    // array: a nested container put the array on several lines
-    };
-
-    // Commas, newlines and the bookkeeping before any value, scalar or container.
-    void before_value(bool container) {
-      if (stack_.empty()) {
-        if (done_) throw std::logic_error("json_writer: a second top-level value");
-        done_ = true;
-        return;
-      }
-      frame& f = stack_.back();
-      if (f.k == kind::object) {
-        if (!f.key_pending)
-          throw std::logic_error("json_writer: a value without a key in an object");
-        f.key_pending = false;
+  [[noreturn]] void fail_at(std::size_t i, const std::string& what) const {
+    std::size_t line = 1, col = 1;
+    for (std::size_t k = 0; k < std::min(i, s_.size()); ++k) {
+      if (s_[k] == '\n') {
+        ++line;
+        col = 1;
       } else {
-        if (f.count > 0) out_ += ',';
-        if (container) f.multiline = true;
-        if (f.multiline)
-          newline(stack_.size());
-        else if (f.count > 0 && indent_ > 0)
-          out_ += ' ';
+        ++col;
       }
-      ++f.count;
     }
+    throw parameter_error(printable(src_) + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                          ": " + what);
+  }
+  [[noreturn]] void nested() const {
+    fail_at(read_ - 1, "nested objects and arrays are not supported: use flat keys");
+  }
+  bool not_a_value(std::size_t length) const {
+    fail_at(read_ - length, "expected a number, a string, true or false");
+  }
+  bool add(json_value v) {
+    out_.emplace_back(std::move(key_), std::move(v));
+    return true;
+  }
+  // A number is read again from its text, as std::from_chars reads a flag's: "-0" stays
+  // negative (nlohmann makes it the integer 0), and 1e-999 is refused like 1e999 (strtod makes
+  // it 0). The lexer has read one character beyond the number unless the text ends there.
+  bool number(double parsed) {
+    std::size_t end = read_;
+    if (end > 0 && end <= s_.size() && (s_[end - 1] < '0' || s_[end - 1] > '9')) --end;
+    std::size_t start = end;
+    while (start > 0 &&
+           std::string_view("+-0123456789.eE").find(s_[start - 1]) != std::string_view::npos)
+      --start;
+    const std::string_view text = s_.substr(start, end - start);
+    double v = 0;
+    const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec == std::errc::result_out_of_range)
+      fail_at(start, "the number " + printable(text) + " is beyond the range of a double");
+    return add(ec == std::errc() && p == text.data() + text.size() ? v : parsed);
+  }
+};
 
-    json_writer& open(char c, kind k) {
-      before_value(true);
-      out_ += c;
-      stack_.push_back(frame{k});
-      return *this;
-    }
+}  // namespace detail
 
-    json_writer& close(char c, kind k) {
-      if (stack_.empty() || stack_.back().k != k)
-        throw std::logic_error(std::string("json_writer: '") + c +
-                               "' does not close the open container");
-      const frame f = stack_.back();
-      if (f.key_pending) throw std::logic_error("json_writer: a key without a value");
-      stack_.pop_back();
-      const bool lines = f.k == kind::object ? f.count > 0 : f.multiline;
-      if (lines) newline(stack_.size());
-      out_ += c;
-      return *this;
-    }
-
-    void newline(std::size_t depth) {
-      if (indent_ == 0) return;
-      out_ += '\n';
-      out_.append(depth * static_cast<std::size_t>(indent_), ' ');
-    }
-
-    std::string out_;
-    std::vector<frame> stack_;
-    int indent_;
-    bool done_ = false;
-  };
+/// @brief Parse a flat JSON object (RFC 8259, top level an object, every value a number, a
+/// string, true or false): its members in file order, every number a double (from_chars of its
+/// text). Refused, with a parameter_error `source:line:column: what` on one line: empty text,
+/// another top-level value, nested objects and arrays, null, a repeated key, a number beyond
+/// the range of a double (1e999, 1e-999), text after the closing brace, and everything that is
+/// not JSON, invalid UTF-8 included. `source` names the text in the messages.
+inline json_object parse_json_object(std::string_view text, const std::string& source = "config") {
+  return detail::flat_object_reader(text, source).parse();
+}
 
 }  // namespace rockdem::io

@@ -8,12 +8,12 @@
 
 #include "rockdem/core/error.hpp"
 #include "rockdem/io/atomic_file.hpp"
+#include "rockdem/io/json.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -23,156 +23,7 @@
 
 namespace rockdem::io {
 
-/// @brief A flat JSON object: key -> number, string or bool, in file order.
-using json_value = std::variant<double, std::string, bool>;
-using json_object = std::vector<std::pair<std::string, json_value>>;
-
 namespace detail {
-
-class json_reader {
-public:
-  json_reader(std::string_view text, std::string source) : s_(text), src_(std::move(source)) {}
-
-  json_object parse() {
-    json_object out;
-    ws();
-    if (at_end()) fail("empty config (expected a JSON object)");
-    expect('{');
-    ws();
-    if (peek() == '}') {
-      ++i_;
-    } else {
-      std::set<std::string, std::less<>> seen;  // a std::set: a long file stays O(n log n)
-      for (;;) {
-        ws();
-        std::string key = string();
-        if (!seen.insert(key).second) fail("key \"" + printable(key) + "\" appears twice");
-        ws();
-        expect(':');
-        ws();
-        out.emplace_back(std::move(key), value());
-        ws();
-        if (peek() == ',') {
-          ++i_;
-          continue;
-        }
-        expect('}');
-        break;
-      }
-    }
-    ws();
-    if (!at_end()) fail("unexpected text after the closing brace");
-    return out;
-  }
-
-private:
-  std::string_view s_;
-  std::string src_;
-  std::size_t i_ = 0;
-
-  bool at_end() const { return i_ >= s_.size(); }
-  char peek() const { return at_end() ? '\0' : s_[i_]; }
-  [[noreturn]] void fail(const std::string& what) const {
-    std::size_t line = 1, col = 1;
-    for (std::size_t k = 0; k < std::min(i_, s_.size()); ++k) {
-      if (s_[k] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-    throw parameter_error(printable(src_) + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                          ": " + what);
-  }
-  void ws() {
-    while (!at_end() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
-  }
-  void expect(char c) {
-    if (peek() != c) {
-      if (at_end()) fail(std::string("truncated: expected '") + c + "'");
-      fail(std::string("expected '") + c + "', found '" + printable(std::string_view(&s_[i_], 1)) +
-           "'");
-    }
-    ++i_;
-  }
-  std::string string() {
-    expect('"');
-    std::string out;
-    for (;;) {
-      if (at_end()) fail("truncated string");
-      const char c = s_[i_++];
-      if (c == '"') break;
-      if (static_cast<unsigned char>(c) < 0x20) fail("control character in a string");
-      if (c == '\\') {
-        if (at_end()) fail("truncated escape");
-        const char e = s_[i_++];
-        switch (e) {
-          case '"':
-            out += '"';
-            break;
-          case '\\':
-            out += '\\';
-            break;
-          case '/':
-            out += '/';
-            break;
-          case 'b':
-            out += '\b';
-            break;
-          case 'f':
-            out += '\f';
-            break;
-          case 'n':
-            out += '\n';
-            break;
-          case 'r':
-            out += '\r';
-            break;
-          case 't':
-            out += '\t';
-            break;
-          default:  // \uXXXX among them: config strings are paths and words
-            --i_;
-            fail("unsupported escape \\" + printable(std::string_view(&s_[i_], 1)));
-        }
-      } else {
-        out += c;
-      }
-    }
-    return out;
-  }
-  json_value value() {
-    const char c = peek();
-    if (c == '"') return string();
-    if (s_.substr(i_, 4) == "true") {
-      i_ += 4;
-      return true;
-    }
-    if (s_.substr(i_, 5) == "false") {
-      i_ += 5;
-      return false;
-    }
-    if (c == '{' || c == '[') fail("nested objects and arrays are not supported: use flat keys");
-    if (at_end()) fail("truncated: expected a value");
-    const std::size_t start = i_;
-    while (!at_end() && std::string_view("+-0123456789.eE").find(s_[i_]) != std::string_view::npos)
-      ++i_;
-    double v = 0;
-    const auto [p, ec] = std::from_chars(s_.data() + start, s_.data() + i_, v);
-    if (start == i_ || p != s_.data() + i_ ||
-        (ec != std::errc() && ec != std::errc::result_out_of_range)) {
-      i_ = start;
-      fail("expected a number, a string, true or false");
-    }
-    if (ec == std::errc::result_out_of_range) {
-      const std::string text(s_.substr(start, i_ - start));
-      i_ = start;
-      fail("the number " + text + " is beyond the range of a double");
-    }
-    return v;
-  }
-};
 
 /// @brief Read all of `text` as a number of type T (a leading '+' allowed, no space):
 /// std::errc{} on success, result_out_of_range when it is a number T cannot hold (1e999,
@@ -192,11 +43,6 @@ std::errc parse_number(std::string_view text, T& out) {
 }
 
 }  // namespace detail
-
-/// @brief Parse a flat JSON object; `source` names it in error messages.
-inline json_object parse_json_object(std::string_view text, const std::string& source = "config") {
-  return detail::json_reader(text, source).parse();
-}
 
 /// @brief The parameter table of one program.
 class options {

@@ -818,81 +818,78 @@ inline macro_properties run_macro_tests_averaged(const macro_test_settings& s,
 }
 
 /// @brief The four properties as a JSON object in the units of Table 1 (MPa, GPa); null where
-/// not measured.
-inline void write_json(io::json_writer& j, const macro_properties& m) {
-  j.begin_object();
-  for (const property p : all_properties) j.key(key_of(p)).value(get(m, p) * display_scale(p));
-  j.end_object();
+/// not measured (NaN, io/json.hpp).
+inline io::json to_json(const macro_properties& m) {
+  io::json j = io::json::object();
+  for (const property p : all_properties) j[key_of(p)] = get(m, p) * display_scale(p);
+  return j;
 }
 /// @brief The four tuning parameters as a JSON object under the option names of
 /// paper_parameters (GPa, MPa), with tau_c / sigma_c.
-inline void write_json(io::json_writer& j, const micro_parameters& m) {
-  j.begin_object();
-  j.key("particle_youngs_modulus_GPa").value(m.youngs_modulus / 1e9);
-  j.key("particle_poissons_ratio").value(m.poissons_ratio);
-  j.key("bond_tensile_strength_MPa").value(m.tensile_strength / 1e6);
-  j.key("bond_shear_strength_MPa").value(m.shear_strength / 1e6);
-  j.key("strength_ratio").value(m.strength_ratio());
-  j.end_object();
+inline io::json to_json(const micro_parameters& m) {
+  io::json j = io::json::object();
+  j["particle_youngs_modulus_GPa"] = m.youngs_modulus / 1e9;
+  j["particle_poissons_ratio"] = m.poissons_ratio;
+  j["bond_tensile_strength_MPa"] = m.tensile_strength / 1e6;
+  j["bond_shear_strength_MPa"] = m.shear_strength / 1e6;
+  j["strength_ratio"] = m.strength_ratio();
+  return j;
 }
-/// @brief The members `targets`, `tolerances`, `achieved`, `parameters`, `converged`,
-/// `message`, `unmet`, `best_trial` and `trials` (one entry per simulation: its parameters,
-/// results, merit, wall time) of a calibration, written into the object open in `j`.
-inline void write_json_members(io::json_writer& j, const calibration_result& r,
-                               const calibration_targets& t) {
-  j.key("targets").begin_object();
-  for (const property p : all_properties) j.key(key_of(p)).value(t[p].value * display_scale(p));
-  j.end_object();
-  j.key("tolerances").begin_object();
-  for (const property p : all_properties)
-    j.key(key_of(p)).value(t[p].relative ? t[p].tolerance : t[p].tolerance * display_scale(p));
-  j.end_object();
-  j.key("tolerance_kind").begin_object();
-  for (const property p : all_properties)
-    j.key(key_of(p)).value(t[p].relative ? "relative" : "absolute");
-  j.end_object();
-  j.key("calibrated").begin_array();
-  for (const property p : all_properties)
-    if (t[p].enabled) j.value(id_of(p));
-  j.end_array();
-  j.key("achieved");
-  write_json(j, r.achieved);
-  j.key("parameters");
-  write_json(j, r.parameters);
-  j.key("converged").value(r.converged);
-  j.key("message").value(r.message);
-  j.key("unmet").begin_array();
-  for (const auto& u : r.unmet) {
-    j.begin_object();
-    j.key("property").value(id_of(u.which));
-    j.key("target").value(u.target * display_scale(u.which));
-    j.key("closest").value(u.closest * display_scale(u.which));
-    j.key("closest_trial").value(u.trial + 1);
-    j.key("unreachable").value(u.unreachable);
-    j.key("reason").value(u.reason);
-    j.end_object();
+/// @brief The members `targets`, `tolerances`, `tolerance_kind`, `calibrated`, `achieved`,
+/// `parameters`, `converged`, `message`, `unmet`, `best_trial` and `trials` (one entry per
+/// simulation: its parameters, results, errors, merit, wall time) of a calibration, added to
+/// the object `j`.
+inline void add_json_members(io::json& j, const calibration_result& r,
+                             const calibration_targets& t) {
+  // Each container is filled before it is added: an io::json object keeps its members in a
+  // vector, so a reference to one member does not survive adding the next.
+  io::json targets = io::json::object(), tolerances = io::json::object();
+  io::json kinds = io::json::object(), calibrated = io::json::array();
+  for (const property p : all_properties) {
+    targets[key_of(p)] = t[p].value * display_scale(p);
+    tolerances[key_of(p)] = t[p].relative ? t[p].tolerance : t[p].tolerance * display_scale(p);
+    kinds[key_of(p)] = t[p].relative ? "relative" : "absolute";
   }
-  j.end_array();
-  j.key("best_trial").value(r.best + 1);
-  j.key("trials").begin_array();
+  for (const property p : all_properties)
+    if (t[p].enabled) calibrated.push_back(id_of(p));
+  j["targets"] = std::move(targets);
+  j["tolerances"] = std::move(tolerances);
+  j["tolerance_kind"] = std::move(kinds);
+  j["calibrated"] = std::move(calibrated);
+  j["achieved"] = to_json(r.achieved);
+  j["parameters"] = to_json(r.parameters);
+  j["converged"] = r.converged;
+  j["message"] = r.message;
+  io::json unmet = io::json::array();
+  for (const auto& u : r.unmet) {
+    io::json e = io::json::object();
+    e["property"] = id_of(u.which);
+    e["target"] = u.target * display_scale(u.which);
+    e["closest"] = u.closest * display_scale(u.which);
+    e["closest_trial"] = u.trial + 1;
+    e["unreachable"] = u.unreachable;
+    e["reason"] = u.reason;
+    unmet.push_back(std::move(e));
+  }
+  j["unmet"] = std::move(unmet);
+  j["best_trial"] = r.best + 1;
+  io::json trials = io::json::array();
   for (std::size_t k = 0; k < r.trials.size(); ++k) {
     const calibration_trial& tr = r.trials[k];
-    j.begin_object();
-    j.key("trial").value(k + 1);
-    j.key("parameters");
-    write_json(j, tr.parameters);
-    j.key("results");
-    write_json(j, tr.results);
-    j.key("errors").begin_object();
+    io::json e = io::json::object();
+    e["trial"] = k + 1;
+    e["parameters"] = to_json(tr.parameters);
+    e["results"] = to_json(tr.results);
+    io::json errors = io::json::object();
     for (const property p : all_properties)
-      if (t[p].enabled) j.key(key_of(p)).value(t[p].error(get(tr.results, p)));
-    j.end_object();
-    j.key("merit").value(tr.merit);
-    j.key("met").value(tr.met);
-    j.key("wall_time_s").value(tr.seconds);
-    j.end_object();
+      if (t[p].enabled) errors[key_of(p)] = t[p].error(get(tr.results, p));
+    e["errors"] = std::move(errors);
+    e["merit"] = tr.merit;
+    e["met"] = tr.met;
+    e["wall_time_s"] = tr.seconds;
+    trials.push_back(std::move(e));
   }
-  j.end_array();
+  j["trials"] = std::move(trials);
 }
 
 /// @brief Mean and sample standard deviation of each property over several runs (NaN-free
