@@ -1,7 +1,8 @@
 // paper_local_strain: the local-strain study of section 5.3 (Fig 13-14). The same specimen and
 // parameters are loaded under axial strain control and under the paper's radial strain control;
 // nine gauge sets in a 3 x 3 grid record the local axial strain against the axial stress.
-// Writes into --out DIR: local_strain_axial.csv, local_strain_radial.csv, the two pictures
+// Writes into --out DIR: stress_strain.svg (both complete curves on one pair of axes, as in
+// Fig 9 and 11), local_strain_axial.csv, local_strain_radial.csv, the two pictures
 // local_strain_axial.svg and local_strain_radial.svg, and summary.json.
 
 #include <rockdem/io/atomic_file.hpp>
@@ -11,10 +12,14 @@
 #include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
+#include <rockdem/lab/summary.hpp>
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -29,8 +34,8 @@ struct parameters {
 
 int run(parameters& p, io::options& opts) {
   const fs::path out = io::make_output_directory(p.out);
-  io::json_writer j;
-  j.begin_object();
+  io::json j = io::json::object();
+  std::vector<io::xy_series> curves;  // stress_strain.svg: both controls on one pair of axes
   int rc = 0;
   for (const std::string control : {"axial", "radial"}) {
     lab::loading_options l = p.loading;
@@ -50,28 +55,45 @@ int run(parameters& p, io::options& opts) {
         out / ("local_strain_" + control + ".svg"),
         io::local_strain_svg(r.curve, r.local_axial,
                              "local axial strain, " + control + " control (Fig 14)"));
+    char label[96];
+    std::snprintf(label, sizeof label, "%s control: %s, UCS %.1f MPa", control.c_str(),
+                  res.behaviour == measure::behaviour::class_II ? "Class II" : "Class I",
+                  res.ucs / 1e6);
+    // The colours of paper_ucs's stress_strain.svg: blue for axial, red for radial.
+    io::xy_series ea{label, {}, {}, control == "axial" ? "#1f5fa8" : "#d1495b"};
+    io::xy_series er{"", {}, {}, ea.colour, true};
+    for (const auto& c : r.curve) {
+      ea.x.push_back(100 * c.axial_strain);
+      er.x.push_back(100 * c.radial_strain);
+      ea.y.push_back(c.axial_stress / 1e6);
+      er.y.push_back(c.axial_stress / 1e6);
+    }
+    curves.push_back(std::move(ea));
+    curves.push_back(std::move(er));
     // Local strain change from the peak to the end, per region: which regions kept loading.
     const std::size_t end = r.curve.size() - 1;
-    j.key(control).begin_object();
-    j.key("ucs_MPa").value(res.ucs / 1e6);
-    j.key("behaviour").value(measure::to_string(res.behaviour));
-    j.key("wall_time_s").value(o.wall_seconds);
-    j.key("local_axial_strain_at_peak").begin_array();
-    for (double e : r.local_axial[res.peak]) j.value(e);
-    j.end_array();
-    j.key("local_axial_strain_at_end").begin_array();
-    for (double e : r.local_axial[end]) j.value(e);
-    j.end_array();
-    j.end_object();
+    io::json run = io::json::object();
+    run["ucs_MPa"] = res.ucs / 1e6;
+    run["behaviour"] = measure::to_string(res.behaviour);
+    run["wall_time_s"] = o.wall_seconds;
+    run["local_axial_strain_at_peak"] = r.local_axial[res.peak];
+    run["local_axial_strain_at_end"] = r.local_axial[end];
+    if (!o.control_failure.empty()) run["control_failure"] = o.control_failure;
+    if (o.energy_audit) lab::summarize_energy_audit(run, *o.energy_audit);
+    j[control] = std::move(run);
     std::fprintf(stderr, "  UCS %.1f MPa, %s, %.1f s\n", res.ucs / 1e6,
                  measure::to_string(res.behaviour), o.wall_seconds);
   }
-  j.key("parameters").begin_object();
-  for (const auto& [k, v] : opts.values()) j.key(k).value(v);
-  j.end_object();
-  j.end_object();
-  io::write_file_atomically(out / "summary.json", j.str());
-  std::printf("%s\n", j.str().c_str());
+  io::xy_plot plot;
+  plot.title = "The same specimen under axial and radial strain control";
+  plot.x_label = "Strain (%): radial (dashed) < 0 < axial (solid)";
+  plot.y_label = "Axial stress (MPa)";
+  io::write_file_atomically(out / "stress_strain.svg", io::xy_svg(curves, plot));
+  io::json parameters = io::json::object();
+  for (const auto& [k, v] : opts.values()) parameters[k] = v;
+  j["parameters"] = std::move(parameters);
+  io::write_json_file(out / "summary.json", j);
+  std::printf("%s\n", io::json_text(j).c_str());
   return rc;
 }
 

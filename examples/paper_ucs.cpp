@@ -2,7 +2,9 @@
 // under axial strain control (Class I) or the paper's radial strain control with rollback
 // (Class II), or a continuous servo on radial strain, Okubo's combination or the AE energy.
 // Outputs go to --out DIR: curve.csv, cracks.csv, summary.json, stress_strain.svg,
-// crack_map.svg and particles_*.vtk. Run with --help for every parameter.
+// crack_map.svg and, for ParaView, the time series particles_NNNN.vtk indexed by particles.pvd
+// and cracks_NNNN.vtk (the cracks so far) indexed by cracks.pvd. Run with --help for every
+// parameter.
 //
 // Long runs: --checkpoint_every STEPS writes DIR/checkpoint.rdem every STEPS steps; after a crash
 // or a kill, --resume DIR goes on from it with the options of the run in DIR, and writes the
@@ -14,6 +16,7 @@
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
 #include <rockdem/io/program.hpp>
+#include <rockdem/io/pvd.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/io/vtk.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
@@ -25,6 +28,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -40,7 +44,7 @@ struct parameters {
   lab::paper_parameters model;  // Table 2 (Case 1) and the specimen
   lab::loading_options loading;
   std::string out = "out/paper_ucs";
-  std::int64_t snapshots = 1;         // 1: VTK particle snapshots at the start, peak and end
+  std::int64_t snapshots = 1;         // 1: VTK time series of the start, the peak and the end
   std::int64_t checkpoint_every = 0;  // steps between checkpoints; 0: none
   std::string resume;                 // the output directory of a run to go on with
 };
@@ -52,7 +56,9 @@ io::options make_options(parameters& p) {
   o.text("out", p.out, "output directory");
   p.model.add_to(o);
   p.loading.add_to(o);
-  o.integer("snapshots", p.snapshots, 0, 1, "1: VTK snapshots at the start, the peak and the end");
+  o.integer("snapshots", p.snapshots, 0, 1,
+            "1: VTK snapshots of the particles and of the cracks so far at the start, the peak "
+            "and the end, indexed by particles.pvd and cracks.pvd for ParaView");
   o.integer("checkpoint_every", p.checkpoint_every, 0, 1'000'000'000'000,
             std::string("steps between checkpoints OUT/") + checkpoint_name +
                 ", written between control intervals (also --checkpoint-every; 0: none)");
@@ -66,17 +72,21 @@ io::options make_options(parameters& p) {
 // "paper_ucs.program") since summary.json and the VTK files depend on it.
 struct observer_state {
   std::string start_vtk, peak_vtk;
+  double start_time = 0, peak_time = 0;  // s, the simulated times of the two snapshots
+  std::uint64_t start_step = 0, peak_step = 0;
   double peak_seen = 0;
   double elapsed_before = 0;  // s, the resumed run's progress clock
 };
 
-constexpr std::uint32_t program_section_version = 1;
+constexpr std::uint32_t program_section_version = 2;  // 2: with the snapshots' times
 
 void add_program_section(io::run_checkpoint& c, const parameters& p, const observer_state& o,
                          double elapsed) {
   io::section_writer w;
   w(p.snapshots, "snapshots")(p.checkpoint_every, "checkpoint_every");
   w(o.start_vtk, "start_vtk")(o.peak_vtk, "peak_vtk")(o.peak_seen, "peak_seen")(elapsed, "elapsed");
+  w(o.start_time, "start_time")(o.start_step, "start_step");
+  w(o.peak_time, "peak_time")(o.peak_step, "peak_step");
   c.add("paper_ucs.program", program_section_version, std::move(w).bytes());
 }
 
@@ -87,6 +97,8 @@ void read_program_section(const io::run_checkpoint& c, parameters& p, observer_s
   in(p.snapshots, "snapshots")(every, "checkpoint_every");
   in(o.start_vtk, "start_vtk")(o.peak_vtk, "peak_vtk")(o.peak_seen, "peak_seen");
   in(o.elapsed_before, "elapsed");
+  in(o.start_time, "start_time")(o.start_step, "start_step");
+  in(o.peak_time, "peak_time")(o.peak_step, "peak_step");
   in.finish();
   if ((p.snapshots != 0 && p.snapshots != 1) || every < 0)
     in.fail("corrupted (snapshots " + std::to_string(p.snapshots) + ", checkpoint_every " +
@@ -117,6 +129,38 @@ std::string snapshot_vtk(const sim_type& s) {
                            &s.st.particles.rot.theta, &broken);
 }
 
+// The ParaView time series (io/pvd.hpp): the particles at the start, the peak and the end, and
+// the cracks of the log up to each of them (a snapshot at step S holds the steps before S), as
+// particles_NNNN.vtk and cracks_NNNN.vtk, indexed with their times by particles.pvd and
+// cracks.pvd. A snapshot at the instant of the one before it is left out.
+void write_time_series(const fs::path& out, const observer_state& st, const sim_type& s) {
+  struct frame {
+    const std::string* vtk;
+    double time;
+    std::uint64_t step;
+  };
+  const std::string end_vtk = snapshot_vtk(s);
+  std::vector<frame> frames;
+  if (!st.start_vtk.empty()) frames.push_back({&st.start_vtk, st.start_time, st.start_step});
+  if (!st.peak_vtk.empty()) frames.push_back({&st.peak_vtk, st.peak_time, st.peak_step});
+  frames.push_back({&end_vtk, s.st.time, s.st.step});
+  std::vector<io::pvd_entry> particles, cracks;
+  std::vector<bond::crack> so_far;
+  for (const frame& f : frames) {
+    if (!particles.empty() && !(f.time > particles.back().time)) continue;
+    const std::size_t k = particles.size();
+    particles.push_back({f.time, io::series_file_name("particles", k)});
+    cracks.push_back({f.time, io::series_file_name("cracks", k)});
+    so_far.clear();
+    for (const bond::crack& c : s.st.log.cracks)
+      if (c.step < f.step) so_far.push_back(c);
+    io::write_file_atomically(out / particles.back().file, *f.vtk);
+    io::write_file_atomically(out / cracks.back().file, io::vtk_cracks(so_far));
+  }
+  io::write_pvd(out / "particles.pvd", particles);
+  io::write_pvd(out / "cracks.pvd", cracks);
+}
+
 int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   const fs::path out = io::make_output_directory(p.out);
   const fs::path checkpoint = out / checkpoint_name;
@@ -134,11 +178,19 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   };
   // VTK: the state at the highest stress seen is kept in memory and written at the end.
   const auto observe = [&](const sim_type& s, const rig_type& r) {
-    if (p.snapshots > 0 && st.start_vtk.empty()) st.start_vtk = snapshot_vtk(s);
+    if (p.snapshots > 0 && st.start_vtk.empty()) {
+      st.start_vtk = snapshot_vtk(s);
+      st.start_time = s.st.time;
+      st.start_step = s.st.step;
+    }
     if (r.intervals % 5 == 0) progress(r, elapsed());
     if (p.snapshots > 0 && r.curve.back().axial_stress > st.peak_seen) {
       st.peak_seen = r.curve.back().axial_stress;
-      if (r.intervals % 5 == 0) st.peak_vtk = snapshot_vtk(s);
+      if (r.intervals % 5 == 0) {
+        st.peak_vtk = snapshot_vtk(s);
+        st.peak_time = s.st.time;
+        st.peak_step = s.st.step;
+      }
     }
   };
   lab::checkpoint_options ck;
@@ -154,39 +206,37 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
 
   const auto& curve = test.rig.curve;
   const lab::ucs_results res = lab::analyse(curve, lab::four_transits(p.model, test.rig.height));
-  io::json_writer j;
-  j.begin_object();
-  j.key("ucs_MPa").value(res.ucs / 1e6);
-  j.key("youngs_modulus_GPa").value(res.elastic ? res.elastic->youngs_modulus / 1e9 : NAN);
-  j.key("poissons_ratio").value(res.elastic ? res.elastic->poissons_ratio : NAN);
-  if (!res.elastic) j.key("elastic_constants_error").value(res.elastic_error);
+  io::json j = io::json::object();
+  j["ucs_MPa"] = res.ucs / 1e6;
+  j["youngs_modulus_GPa"] = res.elastic ? res.elastic->youngs_modulus / 1e9 : NAN;
+  j["poissons_ratio"] = res.elastic ? res.elastic->poissons_ratio : NAN;
+  if (!res.elastic) j["elastic_constants_error"] = res.elastic_error;
   // The same secants on the curve averaged over the axial mode's period (four P-wave transits):
   // the reading to use under a radial control, whose rate changes set the stress ringing.
   const auto& sm = res.elastic_smoothed;
-  j.key("youngs_modulus_smoothed_GPa").value(sm ? sm->youngs_modulus / 1e9 : NAN);
-  j.key("poissons_ratio_smoothed").value(sm ? sm->poissons_ratio : NAN);
-  j.key("smoothing_window_s").value(res.smoothing_window);
-  j.key("behaviour").value(measure::to_string(res.behaviour));
-  j.key("control").value(p.loading.control);
+  j["youngs_modulus_smoothed_GPa"] = sm ? sm->youngs_modulus / 1e9 : NAN;
+  j["poissons_ratio_smoothed"] = sm ? sm->poissons_ratio : NAN;
+  j["smoothing_window_s"] = res.smoothing_window;
+  j["behaviour"] = measure::to_string(res.behaviour);
+  j["control"] = p.loading.control;
   lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, o.wall_seconds, test.rig.rerun_steps);
-  j.key("stop_reason").value(o.control_failure.empty() ? lab::to_string(o.why) : "control_failure");
-  if (!o.control_failure.empty()) j.key("control_failure").value(o.control_failure);
-  j.key("interval_steps").value(o.interval);  // --interval, or the automatic choice for 0
-  j.key("control_intervals").value(test.rig.intervals);
-  j.key("rerun_intervals").value(test.rig.reruns);
-  j.key("rerun_steps").value(test.rig.rerun_steps);
-  j.key("max_tracking_error").value(o.tracking_error);
-  j.key("tensile_cracks").value(test.sim.st.log.tensile);
-  j.key("shear_cracks").value(test.sim.st.log.shear);
-  j.key("ae_energy_J").value(test.sim.st.log.energy);
-  j.key("peak_step").value(curve[res.peak].step);
-  j.key("checkpoints_written").value(o.checkpoints);
-  j.key("resumed_from_step").value(o.resumed_from_step);
+  j["stop_reason"] = o.control_failure.empty() ? lab::to_string(o.why) : "control_failure";
+  if (!o.control_failure.empty()) j["control_failure"] = o.control_failure;
+  j["interval_steps"] = o.interval;  // --interval, or the automatic choice for 0
+  j["control_intervals"] = test.rig.intervals;
+  j["rerun_intervals"] = test.rig.reruns;
+  j["rerun_steps"] = test.rig.rerun_steps;
+  j["max_tracking_error"] = o.tracking_error;
+  j["tensile_cracks"] = test.sim.st.log.tensile;
+  j["shear_cracks"] = test.sim.st.log.shear;
+  j["ae_energy_J"] = test.sim.st.log.energy;
+  j["peak_step"] = curve[res.peak].step;
+  j["checkpoints_written"] = o.checkpoints;
+  j["resumed_from_step"] = o.resumed_from_step;
   if (o.energy_audit) lab::summarize_energy_audit(j, *o.energy_audit);
-  j.key("parameters").begin_object();
-  for (const auto& [k, v] : make_options(p).values()) j.key(k).value(v);
-  j.end_object();
-  j.end_object();
+  io::json parameters = io::json::object();
+  for (const auto& [k, v] : make_options(p).values()) parameters[k] = v;
+  j["parameters"] = std::move(parameters);
 
   const std::string title =
       p.loading.control + " control, " + std::to_string(pk.stats.particles) + " particles";
@@ -199,17 +249,13 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
       io::crack_map_svg(test.sim.st.log.cracks, test.rig.width, test.rig.height,
                         curve[res.peak].step,
                         "cracks, " + title + " (tensile filled, shear open)"));
-  if (p.snapshots > 0) {
-    if (!st.start_vtk.empty())
-      io::write_file_atomically(out / "particles_0_start.vtk", st.start_vtk);
-    if (!st.peak_vtk.empty()) io::write_file_atomically(out / "particles_1_peak.vtk", st.peak_vtk);
-    io::write_file_atomically(out / "particles_2_end.vtk", snapshot_vtk(test.sim));
-  }
-  io::write_file_atomically(out / "summary.json", j.str());
+  if (p.snapshots > 0) write_time_series(out, st, test.sim);
+  io::write_json_file(out / "summary.json", j);
   std::fprintf(stderr,
                "wrote %s/{curve.csv,cracks.csv,summary.json,stress_strain.svg,crack_map.svg%s}\n",
-               p.out.c_str(), p.snapshots > 0 ? ",particles_*.vtk" : "");
-  std::printf("%s\n", j.str().c_str());
+               p.out.c_str(),
+               p.snapshots > 0 ? ",particles.pvd,particles_*.vtk,cracks.pvd,cracks_*.vtk" : "");
+  std::printf("%s\n", io::json_text(j).c_str());
   return o.control_failure.empty() ? 0 : 3;
 }
 
@@ -231,7 +277,7 @@ std::vector<std::string> flag_names(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   parameters p;
   return rockdem::io::guarded_main("paper_ucs", [&] {
-    // --checkpoint-every is the spelling of --checkpoint_every that the issue asked for.
+    // --checkpoint-every is accepted as another spelling of --checkpoint_every.
     std::vector<std::string> args(argv + 1, argv + argc);
     for (std::string& a : args)
       if (a == "--checkpoint-every" || a.starts_with("--checkpoint-every="))

@@ -11,7 +11,7 @@ set(ROCKDEM_TEST_TIMEOUT 300 CACHE STRING "Per-test ctest timeout in seconds")
 
 add_library(rockdem_test_main OBJECT main.cpp)
 target_link_libraries(rockdem_test_main
-  PUBLIC doctest::doctest rockdem::rockdem Boost::headers rockdem_sanitizers
+  PUBLIC doctest::doctest rockdem::io Boost::headers rockdem_sanitizers
   PRIVATE rockdem_warnings)
 
 # rockdem_add_test(<name> <source>...): one executable <name> from the sources and doctest's
@@ -75,6 +75,7 @@ foreach(mode IN ITEMS find_package add_subdirectory)
       -DGENERATOR=${CMAKE_GENERATOR}
       -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
       -DEigen3_DIR=${Eigen3_DIR}
+      -Dnlohmann_json_DIR=${nlohmann_json_DIR}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS consumer)
 endforeach()
@@ -118,3 +119,23 @@ if(ROCKDEM_BUILD_EXAMPLES)
       "UBSAN_OPTIONS=print_stacktrace=1")
   endif()
 endif()
+
+# --- examples.minimal: the first example a newcomer reads runs and agrees with paper_ucs --------
+# tests/examples/minimal.sh runs examples/minimal at its defaults (500 disks, a few seconds),
+# checks that it prints a positive UCS, E, nu and the class, and that these are paper_ucs's on
+# the same specimen. Skipped (exit 77) when either program has not been built yet.
+if(ROCKDEM_BUILD_EXAMPLES)
+  find_program(ROCKDEM_BASH bash REQUIRED)
+  add_test(NAME examples.minimal
+    COMMAND ${ROCKDEM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/minimal.sh
+      $<TARGET_FILE:minimal> $<TARGET_FILE:paper_ucs> ${CMAKE_CURRENT_BINARY_DIR}/examples/minimal)
+  set_tests_properties(examples.minimal PROPERTIES
+    TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS examples SKIP_RETURN_CODE 77)
+  if(ROCKDEM_SANITIZE)
+    set_property(TEST examples.minimal APPEND PROPERTY ENVIRONMENT
+      "UBSAN_OPTIONS=print_stacktrace=1")
+  endif()
+endif()
+
+# --- tutorials: the programs and tests of docs/tutorials/, and their pages' code blocks ---------
+add_subdirectory(${PROJECT_SOURCE_DIR}/docs/tutorials/src ${CMAKE_CURRENT_BINARY_DIR}/tutorials)

@@ -7,7 +7,7 @@
 #
 # usage: paper_ucs_resume.sh PAPER_UCS WORK_DIR
 # Specimen: the paper's rectangle with 300 particles (radial control: about 95,000 steps, 5 s in
-# Release on one core; axial: 26,000 steps, under 1 s).
+# Release on one core; axial at 0.025 m/s: about 100,000 steps, 3 s).
 set -u
 exe=$(realpath "$1" 2>/dev/null) && [ -x "$exe" ] || { echo "SKIP: $1 is not built"; exit 77; }
 work=$2
@@ -41,7 +41,7 @@ run_case() {
     sleep 0.02
     polls=$((polls + 1))
   done
-  sleep 0.2
+  sleep 0.1
   kill -KILL "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
   [ -f "$name.killed/checkpoint.rdem" ] || fail "$name: no checkpoint was written"
@@ -60,7 +60,9 @@ run_case() {
 }
 
 run_case radial 10000 --control radial
-run_case axial 2000 --control axial
+# The axial run at a quarter of the default speed: at 0.1 m/s it takes under a second, and can
+# finish in the 0.1 s it is given past its first checkpoint.
+run_case axial 2000 --control axial --platen_velocity 0.025
 
 # A refused --resume: exit status not 0, one message line naming the checkpoint and saying
 # `words`, and the directory exactly as it was.

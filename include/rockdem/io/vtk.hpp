@@ -9,14 +9,17 @@
 /// array`, Scale Array `radius`, Scale Factor `2` (a unit sphere glyph has diameter 1, the data
 /// hold radii) and Glyph Mode `All Points`; colour by `velocity` (Magnitude), `rotation` or
 /// `broken_bonds`. For the bond network open the bonds file too and show it as Surface (lines)
-/// or apply Tube. A series `name_0000.vtk`, `name_0001.vtk`, ... opens as one time series.
+/// or apply Tube. A series `name_0000.vtk`, `name_0001.vtk`, ... opens as one time series; a
+/// `.pvd` collection (pvd.hpp) gives each file its simulated time. vtk_cracks writes the crack
+/// log as points of its own (colour by `mode`, size by `energy`).
 ///
-/// Numbers are written in the shortest round-trip form (json.hpp). Legacy VTK is chosen over
+/// Numbers are written in the shortest round-trip form (number.hpp). Legacy VTK is chosen over
 /// XML .vtp because it is a few lines to write, diff-able, and read by every VTK version.
 
+#include "rockdem/bond/crack.hpp"
 #include "rockdem/core/error.hpp"
 #include "rockdem/core/types.hpp"
-#include "rockdem/io/json.hpp"
+#include "rockdem/io/number.hpp"
 
 #include <cstddef>
 #include <string>
@@ -156,6 +159,56 @@ inline std::string vtk_bonds(const std::vector<vec2>& x, const PairRange& pairs,
 inline std::string vtk_bonds(const std::vector<vec2>& x,
                              const std::vector<std::pair<index_t, index_t>>& pairs) {
   return vtk_bonds(x, pairs, [](const std::pair<index_t, index_t>& p) { return p; });
+}
+
+/// @brief Cracks (bond breakages, observe::crack_log) as a legacy VTK POLYDATA: one point
+/// (x, y, 0) at each crack's position (the broken bond's midpoint) and one vertex cell per crack,
+/// in the order given, with POINT_DATA `time` (s), `step` (as a double, exact below 2^53),
+/// `mode` (int: 0 tensile, 1 shear; section 2.2, criteria 1-3), `criterion` (int: 0 the tensile
+/// strength reached, 1 the shear strength), `sigma` and `tau` (Pa, eq 13-14, sigma < 0 in
+/// tension) and `energy` (J/m, eq 15). No cracks give a valid file of no points.
+inline std::string vtk_cracks(const std::vector<bond::crack>& cracks) {
+  using namespace detail::vtk;
+  const std::size_t n = cracks.size();
+  std::vector<vec2> x(n);
+  std::vector<double> time(n), step(n), sigma(n), tau(n), energy(n);
+  std::vector<int> mode(n), criterion(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bond::crack& c = cracks[k];
+    x[k] = c.position;
+    time[k] = c.time;
+    step[k] = static_cast<double>(c.step);
+    mode[k] = c.mode == bond::crack_mode::tensile ? 0 : 1;
+    criterion[k] = c.criterion == bond::break_criterion::tension ? 0 : 1;
+    sigma[k] = c.sigma;
+    tau[k] = c.tau;
+    energy[k] = c.energy;
+  }
+  std::string out;
+  out.reserve(256 + n * 160);
+  header(out, "rockdem cracks");
+  points(out, x);
+  out += "VERTICES ";
+  append_number(out, n);
+  out += ' ';
+  append_number(out, 2 * n);
+  out += '\n';
+  for (std::size_t k = 0; k < n; ++k) {
+    out += "1 ";
+    append_number(out, k);
+    out += '\n';
+  }
+  out += "POINT_DATA ";
+  append_number(out, n);
+  out += '\n';
+  scalars(out, "time", "double", time);
+  scalars(out, "step", "double", step);
+  scalars(out, "mode", "int", mode);
+  scalars(out, "criterion", "int", criterion);
+  scalars(out, "sigma", "double", sigma);
+  scalars(out, "tau", "double", tau);
+  scalars(out, "energy", "double", energy);
+  return out;
 }
 
 }  // namespace rockdem::io

@@ -11,6 +11,7 @@
 #include "rockdem/lab/observed.hpp"
 #include "rockdem/lab/paper_parameters.hpp"
 #include "rockdem/lab/ucs.hpp"
+#include "rockdem/lab/ucs_checkpoint.hpp"
 #include "rockdem/observe/energy_audit.hpp"
 
 #include <chrono>
@@ -66,8 +67,10 @@ struct loading_options {
         .real("radial_strain_rate", radial_strain_rate, 0, 1e3, "target radial strain rate, 1/s",
               true)
         .integer("interval", interval, 0, 100'000'000,
-                 "steps between platen-rate revisions (0: the larger of 1000 and four P-wave "
-                 "transits of the specimen height, sqrt(E_p / density))")
+                 "radial control (rollback): steps between platen-rate revisions (0: the larger "
+                 "of 1000 and four P-wave transits of the specimen height, sqrt(E_p / density)); "
+                 "axial control: steps between control calls (0: 1000); the servos revise "
+                 "every 50 steps")
         .real("tolerance", tolerance, 0, 1, "rollback tolerance on the radial strain", true)
         .real("max_velocity", max_velocity, 0, 1000, "platen speed limit, m/s", true)
         .real("max_advance_velocity", max_advance_velocity, 0, 1000,
@@ -81,11 +84,13 @@ struct loading_options {
               "start that its trials make up, a lead always in full (1: all of it)",
               true)
         .real("servo_time", servo_time, 0, 1, "servo response time, s", true)
-        .real("okubo_alpha", okubo_alpha, 0, 10, "Okubo's alpha")
+        .real("okubo_alpha", okubo_alpha, 0, 10,
+              "okubo control: alpha of the feedback axial strain - alpha stress / E, with E = "
+              "100 GPa")
         .real("ae_rate", ae_rate, 0, 1e6, "target AE energy rate, J/m/s", true)
         .integer("record_every", record_every, 1, 100'000'000, "steps between curve points")
-        .real("stop_fraction", stop_fraction, 0, 1, "stop when the stress falls below this x peak",
-              true)
+        .real("stop_fraction", stop_fraction, 0, 0.99,
+              "stop when the stress falls below this x peak", true)
         .real("max_axial_strain", max_axial_strain, 0, 1, "stop at this axial strain", true)
         .integer("energy_audit", energy_audit, 0, 1,
                  "1: audit the energy balance every step, reported in summary.json (costs about "
@@ -178,8 +183,8 @@ struct paper_ucs_section {
   }
 };
 
-/// @brief Format of the `paper_ucs` section: 2 since loading_options gained response_memory and
-/// correction (2026-12-21); a version-1 file is refused by name.
+/// @brief Format of the `paper_ucs` section: 2, with loading_options' response_memory and
+/// correction; a file of version 1 (without them) is refused by name.
 inline constexpr std::uint32_t paper_ucs_section_version = 2;
 
 inline paper_ucs_section read_paper_ucs_section(const io::run_checkpoint& c) {
@@ -268,9 +273,9 @@ inline double four_transits(const paper_parameters& p, double height) {
 /// height four times, rounded up to a multiple of 500 steps. Within a shorter interval the radial
 /// strain answers a change of the platen rate only in part, and near the peak the rollback's secant
 /// search then overshoots: at the paper's size (9457 disks, dt 41 ns) 1000 steps are 2.1 transits,
-/// and the run came out Class I (UCS 332 MPa) where 2000 steps gave Class II (301.6 MPa). Below
+/// and the run comes out Class I (UCS 332 MPa) where 2000 steps give Class II (301.6 MPa). Below
 /// about 2,600 disks the rule gives 1000 steps, the value every figure at 1,000-2,000 disks in the
-/// docs was made with.
+/// docs uses.
 inline std::uint64_t rollback_interval(const loading_options& l, const paper_parameters& p,
                                        double height, double dt) {
   if (l.interval > 0) return static_cast<std::uint64_t>(l.interval);
@@ -284,6 +289,26 @@ inline std::uint64_t rollback_interval(const loading_options& l, const paper_par
 /// (see loading_options::max_advance_velocity for the runs behind the factor).
 inline double advance_limit(const loading_options& l, double initial_velocity) {
   return l.max_advance_velocity > 0 ? l.max_advance_velocity : 5.0 * initial_velocity;
+}
+
+/// @brief The paper's radial strain control with rollback (section 3.2, Fig 6), set from the
+/// loading options as `paper_ucs --control radial` runs it: the target rate, the interval
+/// (rollback_interval), the tolerance, the speed limits (advance_limit) and the first trial's
+/// rule. The first platen speed is the one that gives the target rate at nu = 0.3, a typical
+/// rock Poisson's ratio, which only scales the first guess.
+inline control::rollback<> radial_rollback(const loading_options& l, const paper_parameters& p,
+                                           double height, double dt) {
+  constexpr double nu = 0.3;
+  control::rollback<> c;
+  c.rate = l.radial_strain_rate;
+  c.interval = rollback_interval(l, p, height, dt);
+  c.tolerance = l.tolerance;
+  c.max_velocity = l.max_velocity;
+  c.initial_velocity = l.radial_strain_rate * height / nu;
+  c.max_advance_velocity = advance_limit(l, c.initial_velocity);
+  c.response_memory = l.response_memory;
+  c.correction = l.correction;
+  return c;
 }
 
 /// @brief Macroscopic results read off the curve.
@@ -401,15 +426,8 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
       c.interval = out.interval = l.interval > 0 ? static_cast<std::uint64_t>(l.interval) : 1000;
       out.why = drive(c);
     } else if (l.control == "radial") {
-      control::rollback<> c;
-      c.rate = l.radial_strain_rate;
-      c.interval = out.interval = rollback_interval(l, p, H, t.sim.dt);
-      c.tolerance = l.tolerance;
-      c.max_velocity = l.max_velocity;
-      c.initial_velocity = l.radial_strain_rate * H / nu;
-      c.max_advance_velocity = advance_limit(l, c.initial_velocity);
-      c.response_memory = l.response_memory;
-      c.correction = l.correction;
+      control::rollback<> c = radial_rollback(l, p, H, t.sim.dt);
+      out.interval = c.interval;
       try {
         out.why = drive(c);
       } catch (...) {

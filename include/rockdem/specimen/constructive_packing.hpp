@@ -955,6 +955,29 @@ inline void check_kept(const packing& out, const packing_params& p) {
 
 }  // namespace detail
 
+/// @brief The bonds of section 4.1 for disks placed by other means than pack() (a lattice, a
+/// list read from a file): every pair (i, j), i < j, of the disks with centres (x, y) and radii r
+/// whose gap |x_i - x_j| - r_i - r_j is at most `tolerance` m (overlapping pairs included),
+/// sorted. Positions must be finite, radii positive and the tolerance in [0, inf)
+/// (parameter_error otherwise).
+inline std::vector<std::pair<index_t, index_t>> touching_pairs(const std::vector<double>& x,
+                                                               const std::vector<double>& y,
+                                                               const std::vector<double>& r,
+                                                               double tolerance = 1e-9) {
+  if (x.size() != r.size() || y.size() != r.size())
+    throw parameter_error("touching_pairs: x, y and r must have the same length (" +
+                          std::to_string(x.size()) + ", " + std::to_string(y.size()) + ", " +
+                          std::to_string(r.size()) + ")");
+  require_non_negative("touching_pairs tolerance", tolerance);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+      throw parameter_error("touching_pairs: the position of disk " + std::to_string(i) +
+                            " is not finite");
+    require_positive("touching_pairs: radius of disk " + std::to_string(i), r[i]);
+  }
+  return detail::touching_pairs(x, y, r, tolerance);
+}
+
 /// @brief Pack the rectangle [0, width] x [0, height].
 /// @throws parameter_error for a non-positive or non-finite size, r_min <= 0, r_max < r_min,
 /// r_max > min(width, height) / 8 (about four disks across; narrower strips lose most disks in the
