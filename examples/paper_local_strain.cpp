@@ -1,8 +1,8 @@
 // paper_local_strain: the local-strain study of section 5.3 (Fig 13-14). The same specimen and
 // parameters are loaded under axial strain control and under the paper's radial strain control;
 // nine gauge sets in a 3 x 3 grid record the local axial strain against the axial stress.
-// Writes into --out DIR: stress_strain.svg (both complete curves on one pair of axes, as in
-// Fig 9 and 11), local_strain_axial.csv, local_strain_radial.csv, the two pictures
+// Writes into --out DIR: stress_strain.svg (both controls' axial stress against axial strain
+// on one pair of axes), local_strain_axial.csv, local_strain_radial.csv, the two pictures
 // local_strain_axial.svg and local_strain_radial.svg, and summary.json.
 
 #include <rockdem/io/atomic_file.hpp>
@@ -35,7 +35,9 @@ struct parameters {
 int run(parameters& p, io::options& opts) {
   const fs::path out = io::make_output_directory(p.out);
   io::json j = io::json::object();
-  std::vector<io::xy_series> curves;  // stress_strain.svg: both controls on one pair of axes
+  // stress_strain.svg: the axial strain of both controls on one pair of axes, where Class I
+  // (the strain goes on growing after the peak) and Class II (it retreats) part.
+  std::vector<io::xy_series> curves;
   int rc = 0;
   for (const std::string control : {"axial", "radial"}) {
     lab::loading_options l = p.loading;
@@ -56,20 +58,15 @@ int run(parameters& p, io::options& opts) {
         io::local_strain_svg(r.curve, r.local_axial,
                              "local axial strain, " + control + " control (Fig 14)"));
     char label[96];
-    std::snprintf(label, sizeof label, "%s control: %s, UCS %.1f MPa", control.c_str(),
-                  res.behaviour == measure::behaviour::class_II ? "Class II" : "Class I",
+    std::snprintf(label, sizeof label, "%s strain control, UCS %.1f MPa", control.c_str(),
                   res.ucs / 1e6);
     // The colours of paper_ucs's stress_strain.svg: blue for axial, red for radial.
     io::xy_series ea{label, {}, {}, control == "axial" ? "#1f5fa8" : "#d1495b"};
-    io::xy_series er{"", {}, {}, ea.colour, true};
     for (const auto& c : r.curve) {
       ea.x.push_back(100 * c.axial_strain);
-      er.x.push_back(100 * c.radial_strain);
       ea.y.push_back(c.axial_stress / 1e6);
-      er.y.push_back(c.axial_stress / 1e6);
     }
     curves.push_back(std::move(ea));
-    curves.push_back(std::move(er));
     // Local strain change from the peak to the end, per region: which regions kept loading.
     const std::size_t end = r.curve.size() - 1;
     io::json run = io::json::object();
@@ -86,7 +83,7 @@ int run(parameters& p, io::options& opts) {
   }
   io::xy_plot plot;
   plot.title = "The same specimen under axial and radial strain control";
-  plot.x_label = "Strain (%): radial (dashed) < 0 < axial (solid)";
+  plot.x_label = "Axial strain (%)";
   plot.y_label = "Axial stress (MPa)";
   io::write_file_atomically(out / "stress_strain.svg", io::xy_svg(curves, plot));
   io::json parameters = io::json::object();
