@@ -20,6 +20,7 @@
 #include "rockdem/core/error.hpp"
 #include "rockdem/io/atomic_file.hpp"
 #include "rockdem/io/number.hpp"
+#include "rockdem/io/xml.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -35,38 +36,6 @@ struct pvd_entry {
   double time = 0;
   std::string file;
 };
-
-namespace detail {
-
-/// `text` with & < > " ' written as XML entities, for an attribute value.
-inline std::string xml_escaped(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace detail
 
 /// @brief The text of a `.pvd` collection of `entries`, in the order given. The times must be
 /// finite and strictly increasing and every file name non-empty, without control characters

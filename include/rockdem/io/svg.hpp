@@ -14,6 +14,7 @@
 #include "rockdem/bond/crack.hpp"
 #include "rockdem/core/error.hpp"
 #include "rockdem/core/types.hpp"
+#include "rockdem/io/xml.hpp"
 #include "rockdem/measure/curve.hpp"
 
 #include <algorithm>
@@ -107,34 +108,8 @@ inline std::string significant(double v, int sig) {
   return fixed(v, std::clamp(sig - 1 - mag, 0, 12));
 }
 
-/// XML character data or attribute value.
-inline std::string escape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // Control characters other than tab and newline are not allowed in XML 1.0.
-        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t' || c == '\n') out += c;
-    }
-  }
-  return out;
-}
+/// XML character data or attribute value (xml.hpp).
+inline std::string escape(std::string_view s) { return xml_escaped(s); }
 
 /// Estimated width of a line of text, px: code points times the mean advance of DejaVu Sans
 /// (0.57 em; Helvetica is narrower, so boxes err on the roomy side).
