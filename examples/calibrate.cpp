@@ -240,9 +240,7 @@ int run(parameters& p, io::options& opts) {
     by_seed["max"] = lab::to_json(st.max);
   }
   j["seeds"] = std::move(by_seed);
-  io::json settings = io::json::object();
-  for (const auto& [k, v] : opts.values()) settings[k] = v;
-  j["settings"] = std::move(settings);
+  j["settings"] = opts.to_json();
 
   io::write_json_file(out / "calibration.json", j);
   io::write_file_atomically(

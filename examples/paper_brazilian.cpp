@@ -174,9 +174,7 @@ int run(parameters& p) {
   j["pre_peak_tensile_cracks"] = pre_tensile;
   j["pre_peak_shear_cracks"] = pre_shear;
   j["ae_energy_J"] = log.energy;
-  io::json parameters = io::json::object();
-  for (const auto& [k, v] : make_options(p).values()) parameters[k] = v;
-  j["parameters"] = std::move(parameters);
+  j["parameters"] = make_options(p).to_json();
 
   std::vector<vec2> x0(pk.packing.r.size());
   for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = vec2(pk.packing.x[i], pk.packing.y[i]);

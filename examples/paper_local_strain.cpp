@@ -86,9 +86,7 @@ int run(parameters& p, io::options& opts) {
   plot.x_label = "Axial strain (%)";
   plot.y_label = "Axial stress (MPa)";
   io::write_file_atomically(out / "stress_strain.svg", io::xy_svg(curves, plot));
-  io::json parameters = io::json::object();
-  for (const auto& [k, v] : opts.values()) parameters[k] = v;
-  j["parameters"] = std::move(parameters);
+  j["parameters"] = opts.to_json();
   io::write_json_file(out / "summary.json", j);
   std::printf("%s\n", io::json_text(j).c_str());
   return rc;

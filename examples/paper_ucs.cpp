@@ -234,9 +234,7 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   j["checkpoints_written"] = o.checkpoints;
   j["resumed_from_step"] = o.resumed_from_step;
   if (o.energy_audit) lab::summarize_energy_audit(j, *o.energy_audit);
-  io::json parameters = io::json::object();
-  for (const auto& [k, v] : make_options(p).values()) parameters[k] = v;
-  j["parameters"] = std::move(parameters);
+  j["parameters"] = make_options(p).to_json();
 
   const std::string title =
       p.loading.control + " control, " + std::to_string(pk.stats.particles) + " particles";

@@ -1109,9 +1109,7 @@ int run(parameters& p, io::options& opts, const std::string& command) {
     j["paper_size"] = std::move(ps);
   }
   j["wall_time_s"] = r.seconds;
-  io::json settings = io::json::object();
-  for (const auto& [k, v] : opts.values()) settings[k] = v;
-  j["settings"] = std::move(settings);
+  j["settings"] = opts.to_json();
   io::write_json_file(out / "summary.json", j);
 
   // Figures.

@@ -245,6 +245,39 @@ TEST_CASE("options: accepted flags land exactly, integers too, and flags overrid
   CHECK(contains(w.o.usage(), "(a|b)"));
 }
 
+TEST_CASE("options: to_json gives numbers as numbers and reads back as a config file") {
+  table t;
+  CHECK(t.parse({"--ratio", "-0.1", "--speed", "1e-300", "--count", "777", "--seed",
+                 "9007199254740993", "--out", "x y", "--mode", "b"}));
+  const io::json j = t.o.to_json();
+  CHECK(j["ratio"].is_number_float());
+  CHECK(j["count"].is_number_integer());
+  CHECK(j["seed"].get<std::int64_t>() == 9007199254740993);  // exact, not through a double
+  CHECK(j["mode"] == "b");
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  CHECK(keys == std::vector<std::string>{"ratio", "speed", "count", "seed", "out", "mode"});
+
+  // A config file's numbers are doubles: 2^53 is exact there (2^53 + 1 would be refused).
+  table u;
+  u.seed = 9007199254740992;
+  scratch_dir dir("options-to-json");
+  const fs::path cfg = dir.file("c.json", io::json_text(u.o.to_json()));
+  table v;
+  CHECK(v.parse({"--config", cfg.string()}));
+  CHECK(v.ratio == u.ratio);
+  CHECK(v.speed == u.speed);
+  CHECK(v.count == u.count);
+  CHECK(v.seed == u.seed);
+  CHECK(v.out == u.out);
+  CHECK(v.mode == u.mode);
+
+  // An empty text option (not given) is left out, since a config may not hold an empty text.
+  table w;
+  w.out.clear();
+  CHECK(!w.o.to_json().contains("out"));
+}
+
 TEST_CASE("options: bad flags are refused with one line naming the flag and the allowed range") {
   struct bad {
     std::vector<std::string> args;

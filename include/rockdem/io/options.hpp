@@ -201,11 +201,21 @@ public:
     return u.str();
   }
 
-  /// @brief Every parameter and its value, for summaries: (name, value as text).
-  std::vector<std::pair<std::string, std::string>> values() const {
-    std::vector<std::pair<std::string, std::string>> v;
-    for (const auto& e : entries_) v.emplace_back(e.name, current(e));
-    return v;
+  /// @brief Every parameter and its value as a JSON object in registration order, numbers as
+  /// numbers and text as strings: the `parameters` of a summary.json, which reads back as a
+  /// --config file of the same program. A text option left empty (not given: a text value
+  /// cannot be empty) is left out.
+  json to_json() const {
+    json j = json::object();
+    for (const auto& e : entries_) {
+      if (e.k == kind::real)
+        j[e.name] = *e.d;
+      else if (e.k == kind::integer)
+        j[e.name] = *e.i;
+      else if (!e.s->empty())
+        j[e.name] = *e.s;
+    }
+    return j;
   }
 
 private:
