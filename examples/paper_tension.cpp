@@ -172,9 +172,6 @@ int run(parameters& p) {
   const std::size_t ip = lab::peak_index(curve);
   const double strength = curve[ip].stress;
   const auto& log = test.sim.st.log;
-  std::size_t pre_tensile = 0, pre_shear = 0;
-  for (const auto& k : log.cracks)
-    if (k.step <= curve[ip].step) ++(k.mode == bond::crack_mode::tensile ? pre_tensile : pre_shear);
   const double modulus = secant_modulus(curve);
 
   io::json j = io::json::object();
@@ -193,11 +190,7 @@ int run(parameters& p) {
   j["grip_depth_m"] = test.rig.grip_depth;
   j["free_length_m"] = test.rig.free_length;
   j["stop_reason"] = std::string(lab::to_string(why));
-  j["tensile_cracks"] = log.tensile;
-  j["shear_cracks"] = log.shear;
-  j["pre_peak_tensile_cracks"] = pre_tensile;
-  j["pre_peak_shear_cracks"] = pre_shear;
-  j["ae_energy_J"] = log.energy;
+  lab::summarize_cracks(j, log, curve[ip].step);
   j["parameters"] = make_options(p).to_json();
 
   std::vector<vec2> x0(pk.packing.r.size());

@@ -227,9 +227,7 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   j["rerun_intervals"] = test.rig.reruns;
   j["rerun_steps"] = test.rig.rerun_steps;
   j["max_tracking_error"] = o.tracking_error;
-  j["tensile_cracks"] = test.sim.st.log.tensile;
-  j["shear_cracks"] = test.sim.st.log.shear;
-  j["ae_energy_J"] = test.sim.st.log.energy;
+  lab::summarize_cracks(j, test.sim.st.log, curve[res.peak].step);
   j["peak_step"] = curve[res.peak].step;
   j["checkpoints_written"] = o.checkpoints;
   j["resumed_from_step"] = o.resumed_from_step;

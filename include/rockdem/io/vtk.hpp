@@ -44,6 +44,24 @@ inline void header(std::string& out, const char* title) {
   out += "\nASCII\nDATASET POLYDATA\n";
 }
 
+/// One vertex cell per point, then the POINT_DATA header of the `n` points' data:
+/// VERTICES <cells> <ints>, each cell "1 i", two ints.
+inline void vertices(std::string& out, std::size_t n) {
+  out += "VERTICES ";
+  append_number(out, n);
+  out += ' ';
+  append_number(out, 2 * n);
+  out += '\n';
+  for (std::size_t i = 0; i < n; ++i) {
+    out += "1 ";
+    append_number(out, i);
+    out += '\n';
+  }
+  out += "POINT_DATA ";
+  append_number(out, n);
+  out += '\n';
+}
+
 inline void points(std::string& out, const std::vector<vec2>& x) {
   out += "POINTS ";
   append_number(out, x.size());
@@ -90,20 +108,7 @@ inline std::string vtk_particles(const std::vector<vec2>& x, const std::vector<d
   out.reserve(128 + n * (v != nullptr ? 110 : 60));
   header(out, "rockdem particles");
   points(out, x);
-  // VERTICES <cells> <ints>: each cell is "1 i", two ints.
-  out += "VERTICES ";
-  append_number(out, n);
-  out += ' ';
-  append_number(out, 2 * n);
-  out += '\n';
-  for (std::size_t i = 0; i < n; ++i) {
-    out += "1 ";
-    append_number(out, i);
-    out += '\n';
-  }
-  out += "POINT_DATA ";
-  append_number(out, n);
-  out += '\n';
+  vertices(out, n);
   scalars(out, "radius", "double", r);
   if (v != nullptr) {
     out += "VECTORS velocity double\n";
@@ -188,19 +193,7 @@ inline std::string vtk_cracks(const std::vector<bond::crack>& cracks) {
   out.reserve(256 + n * 160);
   header(out, "rockdem cracks");
   points(out, x);
-  out += "VERTICES ";
-  append_number(out, n);
-  out += ' ';
-  append_number(out, 2 * n);
-  out += '\n';
-  for (std::size_t k = 0; k < n; ++k) {
-    out += "1 ";
-    append_number(out, k);
-    out += '\n';
-  }
-  out += "POINT_DATA ";
-  append_number(out, n);
-  out += '\n';
+  vertices(out, n);
   scalars(out, "time", "double", time);
   scalars(out, "step", "double", step);
   scalars(out, "mode", "int", mode);

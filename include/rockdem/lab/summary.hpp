@@ -5,6 +5,7 @@
 
 #include "rockdem/io/json.hpp"
 #include "rockdem/lab/ucs.hpp"
+#include "rockdem/observe/crack_log.hpp"
 #include "rockdem/observe/energy_audit.hpp"
 
 #include <algorithm>
@@ -29,6 +30,20 @@ inline void summarize_run(io::json& j, const packed_specimen& pk, double dt, std
   j["ns_per_particle_step"] = wall_seconds * 1e9 /
                               static_cast<double>(std::max<std::uint64_t>(1, steps + rerun_steps)) /
                               static_cast<double>(pk.stats.particles);
+}
+
+/// @brief The crack counts: `tensile_cracks`, `shear_cracks` (section 2.2's modes), the same up
+/// to and including `peak_step` (`pre_peak_tensile_cracks`, `pre_peak_shear_cracks`) and the
+/// cumulative eq 15 energy `ae_energy_J` (J/m).
+inline void summarize_cracks(io::json& j, const observe::crack_log& log, std::uint64_t peak_step) {
+  std::size_t pre_tensile = 0, pre_shear = 0;
+  for (const bond::crack& c : log.cracks)
+    if (c.step <= peak_step) ++(c.mode == bond::crack_mode::tensile ? pre_tensile : pre_shear);
+  j["tensile_cracks"] = log.tensile;
+  j["shear_cracks"] = log.shear;
+  j["pre_peak_tensile_cracks"] = pre_tensile;
+  j["pre_peak_shear_cracks"] = pre_shear;
+  j["ae_energy_J"] = log.energy;
 }
 
 /// @brief An "energy_audit" object (observe/energy_audit.hpp), J/m, at the last recorded level:
