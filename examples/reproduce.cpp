@@ -3,7 +3,7 @@
 // beside the paper's: Table 3 (UCS, E, nu under axial and radial control, Brazilian and uniaxial
 // tension strength, with Table 2's parameters and with the calibrated ones), the spread over
 // packing seeds, Table 4 (the strength ratios 10, 5, 2, 1, each recalibrated to the laboratory
-// UCS and E), the complete stress-strain curves of Fig 9 and 11, the crack maps of Fig 10 and 12
+// UCS and E), the stress-strain curves of Fig 9 and 11, the crack maps of Fig 10 and 12
 // with a measure of shear localisation, and the local strains of Fig 14.
 // Writes --docs DIR/reproduction.md and DIR/img/repro-*.svg (scripts/reproduce.sh: docs/), and
 // the raw data (curves, cracks, local strains, summary.json) into --out DIR.
@@ -679,7 +679,7 @@ std::string document(const parameters& p, const results& r, const std::string& c
   }
 
   // --- figures
-  d << "## Fig 9 and 11: complete stress-strain curves\n\n"
+  d << "## Fig 9 and 11: the stress-strain curves\n\n"
     << "Case 1 (calibrated) under axial control (" << class_name(a)
     << (a.class_II() ? "" : ": the axial strain keeps growing after the peak") << ") and under "
     << "radial control (" << class_name(b)
