@@ -80,61 +80,42 @@ foreach(mode IN ITEMS find_package add_subdirectory)
   set_tests_properties(consumer.${mode} PROPERTIES TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS consumer)
 endforeach()
 
-# --- examples.bad_input: every example program refuses bad input on one line ----------------------
-# tests/examples/bad_input.sh runs each program of examples/ (the same glob as
-# examples/CMakeLists.txt) with bad flags, config files, output directories and checkpoints;
-# ctest reports it skipped (exit 77) when the examples have not been built yet.
+# --- the example programs' script tests ----------------------------------------------------------
+# rockdem_example_script(NAME SCRIPT ARGS...): tests/examples/SCRIPT run by bash as ctest
+# examples.NAME, labelled examples; exit 77 (a program not built yet) reports it skipped.
 if(ROCKDEM_BUILD_EXAMPLES)
   find_program(ROCKDEM_BASH bash REQUIRED)
+  function(rockdem_example_script name script)
+    add_test(NAME examples.${name}
+      COMMAND ${ROCKDEM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/${script} ${ARGN})
+    set_tests_properties(examples.${name} PROPERTIES
+      TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS examples SKIP_RETURN_CODE 77)
+    if(ROCKDEM_SANITIZE)
+      set_property(TEST examples.${name} APPEND PROPERTY ENVIRONMENT
+        "UBSAN_OPTIONS=print_stacktrace=1")
+    endif()
+  endfunction()
+
+  # examples.bad_input: every program of examples/ (the same glob as examples/CMakeLists.txt)
+  # refuses bad flags, config files, output directories and checkpoints on one line.
   file(GLOB ROCKDEM_EXAMPLE_PROGRAMS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.cpp)
   set(example_programs)
   foreach(source IN LISTS ROCKDEM_EXAMPLE_PROGRAMS)
     get_filename_component(name ${source} NAME_WE)
     list(APPEND example_programs $<TARGET_FILE:${name}>)
   endforeach()
-  add_test(NAME examples.bad_input
-    COMMAND ${ROCKDEM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/bad_input.sh ${example_programs})
-  set_tests_properties(examples.bad_input PROPERTIES
-    TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS examples SKIP_RETURN_CODE 77)
-  if(ROCKDEM_SANITIZE)
-    set_property(TEST examples.bad_input APPEND PROPERTY ENVIRONMENT
-      "UBSAN_OPTIONS=print_stacktrace=1")
-  endif()
-endif()
+  rockdem_example_script(bad_input bad_input.sh ${example_programs})
 
-# --- examples.paper_ucs_resume: a killed run resumed from its checkpoint ---------------------------
-# tests/examples/paper_ucs_resume.sh kills paper_ucs with SIGKILL after a checkpoint, resumes it
-# with --resume and compares curve.csv and cracks.csv with an uninterrupted run's, byte for byte
-# (radial and axial control); damaged checkpoints must be refused with one line, nothing written.
-# Skipped (exit 77) when paper_ucs has not been built yet.
-if(ROCKDEM_BUILD_EXAMPLES)
-  find_program(ROCKDEM_BASH bash REQUIRED)
-  add_test(NAME examples.paper_ucs_resume
-    COMMAND ${ROCKDEM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/paper_ucs_resume.sh
-      $<TARGET_FILE:paper_ucs> ${CMAKE_CURRENT_BINARY_DIR}/examples/paper_ucs_resume)
-  set_tests_properties(examples.paper_ucs_resume PROPERTIES
-    TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS examples SKIP_RETURN_CODE 77)
-  if(ROCKDEM_SANITIZE)
-    set_property(TEST examples.paper_ucs_resume APPEND PROPERTY ENVIRONMENT
-      "UBSAN_OPTIONS=print_stacktrace=1")
-  endif()
-endif()
+  # examples.paper_ucs_resume: paper_ucs killed with SIGKILL after a checkpoint and resumed with
+  # --resume writes curve.csv and cracks.csv byte for byte as an uninterrupted run (radial and
+  # axial control); damaged checkpoints are refused with one line, nothing written.
+  rockdem_example_script(paper_ucs_resume paper_ucs_resume.sh
+    $<TARGET_FILE:paper_ucs> ${CMAKE_CURRENT_BINARY_DIR}/examples/paper_ucs_resume)
 
-# --- examples.minimal: the first example a newcomer reads runs and agrees with paper_ucs --------
-# tests/examples/minimal.sh runs examples/minimal at its defaults (500 disks, a few seconds),
-# checks that it prints a positive UCS, E, nu and the class, and that these are paper_ucs's on
-# the same specimen. Skipped (exit 77) when either program has not been built yet.
-if(ROCKDEM_BUILD_EXAMPLES)
-  find_program(ROCKDEM_BASH bash REQUIRED)
-  add_test(NAME examples.minimal
-    COMMAND ${ROCKDEM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/minimal.sh
-      $<TARGET_FILE:minimal> $<TARGET_FILE:paper_ucs> ${CMAKE_CURRENT_BINARY_DIR}/examples/minimal)
-  set_tests_properties(examples.minimal PROPERTIES
-    TIMEOUT ${ROCKDEM_TEST_TIMEOUT} LABELS examples SKIP_RETURN_CODE 77)
-  if(ROCKDEM_SANITIZE)
-    set_property(TEST examples.minimal APPEND PROPERTY ENVIRONMENT
-      "UBSAN_OPTIONS=print_stacktrace=1")
-  endif()
+  # examples.minimal: examples/minimal at its defaults (500 disks, a few seconds) prints a
+  # positive UCS, E, nu and the class, and these are paper_ucs's on the same specimen.
+  rockdem_example_script(minimal minimal.sh
+    $<TARGET_FILE:minimal> $<TARGET_FILE:paper_ucs> ${CMAKE_CURRENT_BINARY_DIR}/examples/minimal)
 endif()
 
 # --- tutorials: the programs and tests of docs/tutorials/, and their pages' code blocks ---------
