@@ -303,7 +303,8 @@ outcome run_ucs(const setting& s) {
   o.reruns = test.rig.reruns;
   o.curve = test.rig.curve;
   if (o.stop != "unstable" && o.curve.size() > 2) {
-    const lab::ucs_results res = lab::analyse(o.curve, lab::four_transits(p, so.height));
+    const lab::ucs_results res =
+        lab::analyse(o.curve, lab::four_transits(p, so.height), test.rig.interval_log);
     o.ucs = res.ucs;
     o.peak_strain = o.curve[res.peak].axial_strain;
     if (res.elastic) o.E = res.elastic->youngs_modulus, o.nu = res.elastic->poissons_ratio;

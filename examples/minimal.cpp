@@ -1,7 +1,8 @@
 // minimal: the paper's uniaxial compression test in one page. It packs the 51 x 143 mm specimen
 // (500 disks by default, a few seconds), bonds every touching pair, loads it under the paper's
 // radial strain control with rollback (section 3.2, Fig 6) with exactly the settings of
-// paper_ucs at its defaults, and prints UCS, E, nu and the class (Class I or II, Fig 1).
+// paper_ucs at its defaults, and prints UCS, E, nu and the class (Class I or II, Fig 1, or
+// "Failed beyond control" when the strain falls back but the fall outran the control).
 // `minimal --particles 9457` is the paper's size; --help lists the Table 2 parameters.
 
 #include <rockdem/control/rollback.hpp>
@@ -45,7 +46,8 @@ int main(int argc, char** argv) {
 
     // Section 3.1: UCS, secant E and nu; the class from the shape of the post-peak curve.
     const auto& curve = test.rig.curve;
-    const lab::ucs_results r = lab::analyse(curve, lab::four_transits(p, so.height));
+    const lab::ucs_results r =
+        lab::analyse(curve, lab::four_transits(p, so.height), test.rig.interval_log);
     std::printf("%zu particles, %zu bonds, %llu steps\n", pk.stats.particles, pk.stats.bonds,
                 static_cast<unsigned long long>(test.sim.st.step));
     std::printf("UCS %.1f MPa\n", r.ucs / 1e6);
@@ -56,8 +58,12 @@ int main(int argc, char** argv) {
       std::printf("E %.2f GPa, nu %.3f on the curve averaged over %.0f us\n",
                   r.elastic_smoothed->youngs_modulus / 1e9, r.elastic_smoothed->poissons_ratio,
                   r.smoothing_window * 1e6);
-    const bool class_II = measure::classify(curve) == measure::behaviour::class_II;
-    std::printf("%s\n", class_II ? "Class II" : "Class I");
+    // Class II only for a post-peak branch the control followed (measure::classify): a fall that
+    // outran the control is "failed beyond control", whatever the axial strain did.
+    const measure::behaviour b = r.behaviour;
+    std::printf("%s\n", b == measure::behaviour::class_I    ? "Class I"
+                        : b == measure::behaviour::class_II ? "Class II"
+                                                            : "Failed beyond control");
     return 0;
   });
 }

@@ -1,7 +1,9 @@
-// The paper's central result on a small specimen (section 5.1, Fig 9; conclusions 1-2): the same
-// packed rock model with the same Table 2 laws and parameters is Class I under axial strain
-// control and Class II under the radial strain control with rollback (section 3.2, Fig 6), and
-// the pre-peak curves of the two controls agree (secant E within 3%). Also the rollback's
+// The paper's central result on a small specimen (section 5.1, Fig 9; conclusions 1-2), as far as
+// this size shows it: the same packed rock model with the same Table 2 laws and parameters is
+// Class I under axial strain control, and under the radial strain control with rollback (section
+// 3.2, Fig 6) the platen backs off after the peak and the axial strain falls back, though faster
+// than the control follows (failed_beyond_control, not a followed Class II branch); the pre-peak
+// curves of the two controls agree (secant E within 3%). Also the rollback's
 // premise: restoring a snapshot and re-running an interval at the same platen rate reproduces the
 // first run bit for bit, and the controller's accepted interval carries no trace of the trials
 // it rejected.
@@ -24,10 +26,14 @@
 //    Under radial control a 500-particle specimen snaps back, then reloads to a second peak if
 //    the run goes on; 70% ends the run after the first snap-back, which is enough for Fig 1.
 // Measured on seeds 1-6 with these settings (GCC, -O3, one core): the axial runs are Class I
-// with no retreat of the axial strain at all; the radial runs are Class II, the axial strain
-// falling back 20-100% of its peak value (more than 100% once the specimen was unloaded
-// completely), with no interval accepted out of tolerance; secant E of the two controls within
-// 0.9% of each other (3% allowed). With the target rate doubled (0.2 /s) the radial peak fell up
+// with no retreat of the axial strain at all; in the radial runs the axial strain falls back
+// 13-156% of its peak value (more than 100% once the specimen was unloaded completely), but none
+// is a followed branch (measure::classify: failed_beyond_control): seeds 2, 3, 5 and 6 have 0-3
+// recorded points between 95% of the peak and the stop, the stress falling by 38-99% of the peak
+// between two points; seed 4 has 13 points and 2 control intervals down to its stop at 70%;
+// seed 1 hovers at 85-93% of the peak for 92 points, reloading by 7% of it, then falls by 82% of
+// the peak between two points. Secant E of the two controls within 0.9% of each other (3%
+// allowed). With the target rate doubled (0.2 /s) the radial peak fell up
 // to 17% below the axial one (seed 4) and E differed by 2.5%, so 0.1 /s is kept.
 #include <rockdem/control/axial_strain.hpp>
 #include <rockdem/control/rollback.hpp>
@@ -88,6 +94,7 @@ struct outcome {
   std::vector<measure::curve_point> curve;
   measure::elastic_constants elastic;
   measure::behaviour kind{};
+  measure::post_peak_fall fall;  ///< what `kind` was read from
   lab::stop_reason why{};
   double ucs = 0, seconds = 0;
   std::uint64_t steps = 0, intervals = 0, reruns = 0, rerun_steps = 0, misses = 0;
@@ -103,7 +110,8 @@ outcome finish(const test_type& t, lab::stop_reason why, double seconds) {
   o.seconds = seconds;
   o.ucs = o.curve[measure::peak_index(o.curve)].axial_stress;
   o.elastic = measure::secant_moduli(o.curve);
-  o.kind = measure::classify(o.curve);
+  o.fall = measure::describe_fall(o.curve, {}, t.rig.interval_log);
+  o.kind = measure::classify(o.fall);
   o.steps = t.sim.st.step;
   o.intervals = t.rig.intervals;
   o.reruns = t.rig.reruns;
@@ -229,7 +237,9 @@ void preload(test_type& t, double stress) {
 
 }  // namespace
 
-TEST_CASE("same specimen, same laws: axial control is Class I, radial rollback control Class II") {
+TEST_CASE(
+    "same specimen, same laws: axial control is Class I, under the radial rollback control the "
+    "axial strain falls back faster than the control follows") {
   for (std::uint64_t seed : {1u, 2u}) {
     CAPTURE(seed);
     const outcome ax = run_axial(seed);
@@ -265,6 +275,12 @@ TEST_CASE("same specimen, same laws: axial control is Class I, radial rollback c
               return 100 * m;
             }()
             << "%");
+    MESSAGE("radial control's fall from 95% of the peak to the stop: "
+            << rad.fall.points << " recorded points (" << rad.fall.end - rad.fall.first
+            << " in all), " << rad.fall.intervals << " accepted intervals ending in it ("
+            << rad.fall.intervals_out_of_tolerance << " out of tolerance), largest reloading "
+            << 100 * rad.fall.max_rise << "% of the peak, axial strain retreat "
+            << 100 * rad.fall.retreat << "% of its peak value");
 
     // Both runs found a peak and went well past it (not stopped by the strain or step limit).
     CHECK(ax.why == lab::stop_reason::post_peak);
@@ -279,10 +295,12 @@ TEST_CASE("same specimen, same laws: axial control is Class I, radial rollback c
     CHECK(min_after_axial > 0.98 * ca[ia].axial_strain);
     CHECK(ca.back().axial_strain > ca[ia].axial_strain);
 
-    // Class II: after the peak the axial strain falls back while the stress falls (Fig 9b,
-    // OABDE of Fig 1): a point with the stress below 80% of the peak and the axial strain 10%
-    // or more below the peak strain.
-    CHECK(rad.kind == measure::behaviour::class_II);
+    // After the peak the axial strain falls back while the stress falls (as on Fig 9b, OABDE of
+    // Fig 1): a point with the stress below 80% of the peak and the axial strain 10% or more
+    // below the peak strain. But the fall outruns the control at this size (the file comment):
+    // not a followed Class II branch.
+    CHECK(rad.kind == measure::behaviour::failed_beyond_control);
+    CHECK(rad.fall.retreat > 0.1);
     bool bent_back = false;
     for (std::size_t i = ir; i < cr.size(); ++i)
       bent_back |= cr[i].axial_stress < 0.8 * cr[ir].axial_stress &&
@@ -377,6 +395,13 @@ TEST_CASE("rollback: the accepted interval carries no trace of the rejected tria
                         << " m/s after " << reruns << " reruns (" << rerun_steps << " steps)");
     CHECK(t.rig.intervals == rig_before.intervals + 1);
     CHECK(t.rig.platen_velocity(t.sim) == c.velocity);
+    // The rig logs the accepted interval (and only it): its end, and its end error in tolerance.
+    REQUIRE(t.rig.interval_log.size() == rig_before.interval_log.size() + 1);
+    const auto& logged = t.rig.interval_log.back();
+    CHECK(logged.end_step == t.sim.st.step);
+    CHECK(logged.out_of_tolerance == 0);
+    CHECK(logged.error <= tolerance * (1 + 1e-12));
+    CHECK(logged.error <= c.max_error);
 
     // Replay the accepted interval from the saved state with the accepted rate, no rollback.
     simulation<M> replay = t.sim;

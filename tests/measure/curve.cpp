@@ -6,6 +6,12 @@
 //  - the refusal when the radial strain reaches -0.01% only after 50% of the peak;
 //  - Class I (axial strain keeps growing after the peak) against Class II (it falls back while
 //    the stress falls, path OABDE of Fig 1), and the borderline cases of the tolerance;
+//  - Class II only for a followed fall: 30 recorded points between 95% and 50% of the peak with
+//    the axial strain retreating is Class II, the same fall between two recorded points, with
+//    load-unload loops of 20 MPa on the way down, or hovering below 95% and then collapsing, is
+//    failed_beyond_control; 19 points against 20;
+//    with a log of the control intervals, 10 intervals in tolerance against 9, or one out of
+//    tolerance; a curve stopped before 50% of the peak judged on what was recorded;
 //  - the index of the peak;
 //  - the secants on the curve averaged over a window (smoothed_secant_moduli): a linear loading
 //    in time with a ringing of the stress whose period is the window gets E and nu back exactly,
@@ -24,6 +30,8 @@
 namespace {
 
 using rockdem::measure::behaviour;
+using rockdem::measure::classify_options;
+using rockdem::measure::control_interval;
 using rockdem::measure::curve_point;
 
 constexpr double E = 67.4e9;    // Pa (Table 1, Aspo diorite)
@@ -65,6 +73,48 @@ std::vector<curve_point> synthetic(bool class_II, double nu_elastic = nu, double
 }
 
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+// synthetic()'s loading to the peak (point 200), then points at the stresses `s` (shares of the
+// peak), the axial strain going linearly from its peak value to (1 - retreat) of it at the last
+// point. The points are 100 steps apart.
+std::vector<curve_point> after_peak(const std::vector<double>& s, double retreat = 0.3) {
+  auto c = synthetic(false);
+  c.resize(201);
+  const curve_point top = c.back();
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    const double f = static_cast<double>(j + 1) / static_cast<double>(s.size());
+    c.push_back(
+        pt(top.axial_strain * (1.0 - retreat * f), top.radial_strain * (1.0 + f), s[j] * peak));
+  }
+  for (std::size_t i = 0; i < c.size(); ++i) c[i].step = 100 * static_cast<std::uint64_t>(i);
+  return c;
+}
+
+// A fall after the peak: one point at 97% of the peak (above the 95% that starts the fall), `k`
+// points evenly from 94% to 51%, and unless `stopped` a last point at 45% (the end of the fall).
+std::vector<double> gradual(int k, bool stopped = false) {
+  std::vector<double> s{0.97};
+  for (int j = 0; j < k; ++j) s.push_back(k > 1 ? 0.94 - 0.43 * j / (k - 1) : 0.94);
+  if (!stopped) s.push_back(0.45);
+  return s;
+}
+
+// 97% of the peak, then straight lines through `waypoints` in steps of `step` x the peak, then
+// 45%.
+std::vector<double> through(const std::vector<double>& waypoints, double step) {
+  std::vector<double> s{0.97, waypoints.front()};
+  for (std::size_t w = 1; w < waypoints.size(); ++w) {
+    const double a = waypoints[w - 1], b = waypoints[w];
+    const int n = static_cast<int>(std::ceil(std::abs(b - a) / step));
+    for (int j = 1; j <= n; ++j) s.push_back(a + (b - a) * j / n);
+  }
+  s.push_back(0.45);
+  return s;
+}
+
+std::vector<curve_point> with_fall(int k, double retreat = 0.3) {
+  return after_peak(gradual(k), retreat);
+}
 
 }  // namespace
 
@@ -208,9 +258,10 @@ TEST_CASE("classify: borderline curves") {
     REQUIRE(c[ip + 7].axial_strain < eps_peak);  // the noise does bring the strain back
     REQUIRE(c[ip + 7].axial_stress < 0.95 * peak);
     CHECK(classify(c) == behaviour::class_I);
-    // The same curve with a 0.5% tolerance is Class II (0.65% > 0.5%): the tolerance decides.
-    CHECK(classify(c, 0.005) == behaviour::class_II);
-    CHECK(classify(c, 0.007) == behaviour::class_I);
+    // The same curve with a 0.5% tolerance is Class II (0.65% > 0.5%; the fall from 95% to 50%
+    // has 56 recorded points, no reloading): the tolerance decides.
+    CHECK(classify(c, classify_options{.tolerance = 0.005}) == behaviour::class_II);
+    CHECK(classify(c, classify_options{.tolerance = 0.007}) == behaviour::class_I);
   }
   SUBCASE("a retreat of 1.5% of the peak strain is below the 2% tolerance, 2.5% above it") {
     CHECK(classify(synthetic(true, nu, 5e-20, 200, 0.015)) == behaviour::class_I);
@@ -227,12 +278,142 @@ TEST_CASE("classify: borderline curves") {
       c.push_back(
           pt(eps_peak * (1.0 + 0.01 * i), base[ip].radial_strain, peak * (0.97 - 0.01 * i)));
     CHECK(classify(c) == behaviour::class_I);
-    // With the drop threshold at 99% of the peak the retreat counts.
-    CHECK(classify(c, 0.02, 0.99) == behaviour::class_II);
+    // With the fall starting at 99% of the peak the retreat counts (49 points from 99% to 50%).
+    CHECK(classify(c, classify_options{.upper = 0.99}) == behaviour::class_II);
   }
   SUBCASE("a curve that ends at its peak is Class I") {
     auto c = std::vector<curve_point>(base.begin(), base.begin() + ip + 1);
     CHECK(classify(c) == behaviour::class_I);
+  }
+}
+
+TEST_CASE("classify: Class II only for a followed fall, failed_beyond_control otherwise") {
+  using rockdem::measure::classify;
+  using rockdem::measure::describe_fall;
+  CHECK(std::string(rockdem::measure::to_string(behaviour::failed_beyond_control)) ==
+        "failed_beyond_control");
+  CHECK(std::string(rockdem::measure::to_string(behaviour::class_I)) == "class_I");
+
+  SUBCASE("30 points falling gradually from 95% to 50%, the strain retreating: Class II") {
+    const auto c = with_fall(30);
+    const auto f = describe_fall(c);
+    CHECK(f.peak == 200);
+    CHECK(f.first == 202);  // the point at 97% is not yet in the fall
+    CHECK(f.end == 232);    // the point at 45%
+    CHECK(f.complete);
+    CHECK(f.points == 30);
+    CHECK(f.retreat == doctest::Approx(0.3));
+    CHECK(f.max_rise == 0);
+    CHECK(f.max_drop == doctest::Approx(0.06));  // 51% to 45%, the point that ends the fall
+    CHECK_FALSE(f.intervals_logged);
+    CHECK(classify(c) == behaviour::class_II);
+  }
+  SUBCASE("the same fall between two recorded points: failed_beyond_control") {
+    // 97% of the peak, then 45%: the stress passed 95% to 50% with nothing recorded.
+    const auto c = with_fall(0);
+    const auto f = describe_fall(c);
+    CHECK(f.points == 0);
+    CHECK(f.retreat == doctest::Approx(0.3));
+    CHECK(classify(c) == behaviour::failed_beyond_control);
+    // Seven points (the fall of the 2,001-disk radial run at its defaults) are not enough either.
+    CHECK(classify(with_fall(7)) == behaviour::failed_beyond_control);
+  }
+  SUBCASE("load-unload loops of 20 MPa on the way down: failed_beyond_control") {
+    // Down to 80% of the 200 MPa peak, up 20 MPa to 90%, down to 72%, up to 82%, ... in steps of
+    // at most 2% of the peak: plenty of points, no large drop, but reloading by 10% of the peak,
+    // more than the 5% allowed.
+    const auto loops = after_peak(through({0.94, 0.80, 0.90, 0.72, 0.82, 0.64, 0.74, 0.51}, 0.02));
+    const auto f = describe_fall(loops);
+    CHECK(f.points >= 40);
+    CHECK(f.max_drop <= 0.06);  // the last step, 51% to 45%
+    CHECK(f.max_rise == doctest::Approx(0.10));
+    CHECK(classify(loops) == behaviour::failed_beyond_control);
+    // A ringing of 2% of the peak on the way down is not cycling: Class II.
+    const auto ringing =
+        after_peak(through({0.94, 0.80, 0.82, 0.72, 0.74, 0.64, 0.66, 0.51}, 0.02));
+    CHECK(describe_fall(ringing).max_rise == doctest::Approx(0.02));
+    CHECK(classify(ringing) == behaviour::class_II);
+    // The threshold is an option: with 1% the ringing counts as cycling.
+    CHECK(classify(ringing, classify_options{.max_rise = 0.01}) ==
+          behaviour::failed_beyond_control);
+  }
+  SUBCASE("hovering below 95% with enough points, then a collapse: failed_beyond_control") {
+    // 30 points between 93% and 90% of the peak, then 88% and 2%: the points are there, but the
+    // stress falls by 86% of the peak between two of them.
+    std::vector<double> s{0.97};
+    for (int j = 0; j < 30; ++j) s.push_back(0.93 - 0.001 * j);
+    s.push_back(0.88);
+    s.push_back(0.02);
+    const auto c = after_peak(s);
+    const auto f = describe_fall(c);
+    CHECK(f.points == 31);
+    CHECK(f.max_drop == doctest::Approx(0.86));
+    CHECK(classify(c) == behaviour::failed_beyond_control);
+    // A sudden fall with the strain growing stays Class I: the drop is not read then.
+    CHECK(classify(after_peak(s, -0.1)) == behaviour::class_I);
+  }
+  SUBCASE("Class I: the strain keeps growing, followed or not") {
+    CHECK(classify(with_fall(30, -0.2)) == behaviour::class_I);
+    CHECK(classify(with_fall(0, -0.2)) == behaviour::class_I);  // a sudden fall, strain growing
+    CHECK(classify(synthetic(false)) == behaviour::class_I);
+  }
+  SUBCASE("19 points between 95% and 50% are too few, 20 enough") {
+    CHECK(describe_fall(with_fall(19)).points == 19);
+    CHECK(classify(with_fall(19)) == behaviour::failed_beyond_control);
+    CHECK(describe_fall(with_fall(20)).points == 20);
+    CHECK(classify(with_fall(20)) == behaviour::class_II);
+    CHECK(classify(with_fall(20), classify_options{.min_points = 21}) ==
+          behaviour::failed_beyond_control);
+  }
+  SUBCASE("with a log of the control intervals: 10 in tolerance within the fall, not 9") {
+    const auto c = with_fall(30);  // fall points 202..231, steps 20200..23100
+    std::vector<control_interval> log;
+    for (std::uint64_t k = 1; k <= 50; ++k) log.push_back({400 * k, 0.01, 0});  // before the fall
+    for (std::uint64_t k = 0; k < 10; ++k) log.push_back({20200 + 300 * k, 0.02, 0});
+    log.push_back({23200, 0.01, 0});  // at the point below 50%: after the fall
+    auto f = describe_fall(c, {}, log);
+    CHECK(f.intervals_logged);
+    CHECK(f.intervals == 10);
+    CHECK(f.intervals_out_of_tolerance == 0);
+    CHECK(classify(c, {}, log) == behaviour::class_II);
+    // One interval fewer within the fall: not followed.
+    auto nine = log;
+    nine.erase(nine.begin() + 50);
+    CHECK(describe_fall(c, {}, nine).intervals == 9);
+    CHECK(classify(c, {}, nine) == behaviour::failed_beyond_control);
+    // Ten, but one accepted out of tolerance: not followed.
+    auto missed = log;
+    missed[55].out_of_tolerance = 1;
+    missed[55].error = 0.2;
+    CHECK(describe_fall(c, {}, missed).intervals_out_of_tolerance == 1);
+    CHECK(classify(c, {}, missed) == behaviour::failed_beyond_control);
+    // An interval out of tolerance outside the fall does not count.
+    auto before = log;
+    before[3].out_of_tolerance = 1;
+    CHECK(classify(c, {}, before) == behaviour::class_II);
+    // The curve criteria still apply with a log: the sudden fall has no interval in it.
+    CHECK(classify(with_fall(0), {}, log) == behaviour::failed_beyond_control);
+  }
+  SUBCASE("a curve stopped before 50% of the peak is judged on what was recorded") {
+    // 20 points from 94% to 51%, no point below 50%.
+    const auto c = after_peak(gradual(20, true));
+    const auto f = describe_fall(c);
+    CHECK_FALSE(f.complete);
+    CHECK(f.end == c.size());
+    CHECK(f.points == 20);
+    CHECK(classify(c) == behaviour::class_II);
+    CHECK(classify(after_peak(gradual(5, true))) == behaviour::failed_beyond_control);
+  }
+  SUBCASE("thresholds out of range are refused by name") {
+    const auto c = with_fall(30);
+    CHECK_THROWS_WITH_AS((void)classify(c, classify_options{.lower = 0}),
+                         doctest::Contains("classify lower"), rockdem::parameter_error);
+    CHECK_THROWS_WITH_AS((void)classify(c, classify_options{.upper = 0.4}),
+                         doctest::Contains("classify upper"), rockdem::parameter_error);
+    CHECK_THROWS_WITH_AS((void)classify(c, classify_options{.max_rise = -1}),
+                         doctest::Contains("classify max_rise"), rockdem::parameter_error);
+    CHECK_THROWS_WITH_AS((void)classify(c, classify_options{.max_drop = 0}),
+                         doctest::Contains("classify max_drop"), rockdem::parameter_error);
   }
 }
 

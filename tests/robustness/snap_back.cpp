@@ -1,11 +1,14 @@
 // Snap-back under the paper's radial strain control with rollback (section 3.2, Fig 6;
 // control/rollback.hpp) on a small specimen, with a tight tolerance.
 //
-// - At 0.5% (ten times tighter than the paper's 5%) the controller follows the radial strain
-//   ramp through the peak and the snap-back (Class II): every accepted interval within the
-//   tolerance (at most a couple taken as the best of their shortest trials), the platen rate
-//   reversing only a few times (no oscillation), and the run reaches its post-peak stop within
-//   a step budget (no stall).
+// - At 0.5% (ten times tighter than the paper's 5%) the controller holds the radial strain on
+//   its ramp through the peak and the snap-back: every accepted interval within the tolerance
+//   (at most a couple taken as the best of their shortest trials), the platen rate reversing
+//   only a few times (no oscillation), the platen backing off so that the axial strain falls
+//   back, and the run reaches its post-peak stop within a step budget (no stall). The stress
+//   itself falls from the peak to nothing within one recorded interval (125 steps), with the
+//   platen backing off at its 10 m/s limit: the curve shows no followed Class II branch, and
+//   measure::classify says failed_beyond_control.
 // - At an impossible 0.01% with two trials per interval and two misses allowed, the run ends
 //   at once with control_error naming the limits (max_misses, the trials, the tolerance) and
 //   what to raise.
@@ -58,7 +61,11 @@ TEST_CASE(
   int reversals = 0;
   for (std::size_t k = 1; k < velocity.size(); ++k)
     reversals += (velocity[k] > 0) != (velocity[k - 1] > 0);
-  const measure::behaviour b = measure::classify(t.rig.curve);
+  const measure::post_peak_fall fall = measure::describe_fall(t.rig.curve, {}, t.rig.interval_log);
+  const measure::behaviour b = measure::classify(fall);
+  MESSAGE("fall from 95% of the peak to the stop: "
+          << fall.points << " recorded points, " << fall.intervals << " intervals, largest drop "
+          << 100 * fall.max_drop << "%, largest rise " << 100 * fall.max_rise << "% of the peak");
   MESSAGE("0.5% tolerance: " << std::string(lab::to_string(why)) << " after " << t.sim.st.step
                              << " steps, " << t.rig.intervals << " intervals, " << t.rig.reruns
                              << " reruns, " << c.misses
@@ -66,7 +73,11 @@ TEST_CASE(
                              << ", " << reversals << " platen reversals, "
                              << std::string(measure::to_string(b)));
   CHECK(why == lab::stop_reason::post_peak);
-  CHECK(b == measure::behaviour::class_II);  // it did snap back
+  // It did snap back (the axial strain fell back), but faster than the control: no point
+  // recorded between 95% and 50% of the peak.
+  CHECK(b == measure::behaviour::failed_beyond_control);
+  CHECK(fall.retreat > 0.02);
+  CHECK(fall.points == 0);
   CHECK(c.max_error <= 0.005);
   CHECK(c.misses <= 2);
   CHECK(t.rig.reruns > 0);

@@ -72,7 +72,7 @@ int main() {
   const specimen::packing_stats s = specimen::stats(own);
   std::printf("lattice: %zu disks, %zu bonds, coordination %.2f: UCS %.1f MPa, %s\n", s.particles,
               s.bonds, s.mean_coordination, r.ucs / 1e6,
-              r.behaviour == measure::behaviour::class_II ? "Class II" : "Class I");
+              measure::to_string(r.behaviour));
   // [load]
   return 0;
 }

@@ -7,6 +7,7 @@
 #include "rockdem/control/concepts.hpp"
 #include "rockdem/control/feedback.hpp"
 #include "rockdem/core/error.hpp"
+#include "rockdem/measure/curve.hpp"
 #include "rockdem/sim/build.hpp"
 
 #include <algorithm>
@@ -29,7 +30,9 @@ namespace rockdem::control {
 /// `tolerance` * max(|y*|, rate T) (paper: 5% of the target), the state is restored and the rate
 /// corrected by the secant method on the two latest trials (the response is monotone in the rate
 /// over one interval). After the peak the corrected rate turns negative and the platen backs off.
-/// After `max_reruns` failed trials the interval is halved; see advance().
+/// After `max_reruns` failed trials the interval is halved; see advance(). Every accepted
+/// interval is counted in the rig's `intervals` and, where the rig has an `interval_log`
+/// (lab::rig), logged there with its end step and relative end error (measure::classify reads it).
 ///
 /// The paper (section 3.2) gives the tolerance and the interval, not how the rate is revised.
 /// response_memory = 0 with correction = 1 is the dead-beat rule (each first trial from the
@@ -174,6 +177,14 @@ private:
 
   std::uint64_t current_ = 0;  ///< length of the next interval, steps (0: `interval`)
 
+  /// Log an accepted interval in the rig's interval_log, where the rig has one (lab::rig).
+  template <class Sim, class Rig>
+  static void log_interval(const Sim& s, Rig& r, double error, bool out_of_tolerance) {
+    if constexpr (requires { r.interval_log.push_back(measure::control_interval{}); })
+      r.interval_log.push_back(
+          measure::control_interval{s.st.step, error, out_of_tolerance ? 1u : 0u});
+  }
+
   template <class Sim, class Rig>
   bool try_interval(Sim& s, Rig& r, std::uint64_t steps, bool take_best) {
     const auto saved = snapshot(s);
@@ -210,6 +221,7 @@ private:
         if (!(response > 0)) response = 0;  // past the peak: fall back to the secant next time
         velocity = v;
         ++r.intervals;
+        log_interval(s, r, std::abs(f) / scale, false);
         return true;
       }
       if (std::abs(f) < std::abs(best_f)) best_v = v, best_f = f;
@@ -224,6 +236,7 @@ private:
         r.advance(s, steps);
         velocity = best_v;
         ++r.intervals;
+        log_interval(s, r, std::abs(best_f) / scale, true);
         return true;
       }
       // Next rate: secant on the two latest trials' misses of the aim, else the response seen

@@ -22,6 +22,7 @@ struct observed_rig {
   std::uint64_t& intervals;
   std::uint64_t& reruns;
   std::uint64_t& rerun_steps;
+  std::vector<measure::control_interval>& interval_log;
 
   observed_rig(rig<M>& r, Observer& o)
       : base(r),
@@ -29,7 +30,8 @@ struct observed_rig {
         curve(r.curve),
         intervals(r.intervals),
         reruns(r.reruns),
-        rerun_steps(r.rerun_steps) {}
+        rerun_steps(r.rerun_steps),
+        interval_log(r.interval_log) {}
 
   double axial_strain(const simulation<M>& s) const { return base.axial_strain(s); }
   double radial_strain(const simulation<M>& s) const { return base.radial_strain(s); }

@@ -41,7 +41,8 @@ struct loading_options {
   /// that gives the target radial strain rate at nu = 0.3 (0.24 m/s at 0.1 /s). On 1,000 disks a
   /// single 10 m/s limit let the secant search crush the specimen at the peak (UCS 479 MPa,
   /// Class I); an advance limit of 1 m/s still left spikes that raised the UCS by 7% (331 MPa,
-  /// and Class I at 2% tolerance), 0.25 m/s gave Class II at 308-314 MPa in the same runs.
+  /// and Class I at 2% tolerance), 0.25 m/s gave 308-314 MPa in the same runs, the axial strain
+  /// falling back after the peak.
   double max_advance_velocity = 0;
   /// @brief Rollback: weight of the earlier intervals in the response that sets each interval's
   /// first trial (control::rollback::response_memory; its default).
@@ -273,7 +274,9 @@ inline double four_transits(const paper_parameters& p, double height) {
 /// height four times, rounded up to a multiple of 500 steps. Within a shorter interval the radial
 /// strain answers a change of the platen rate only in part, and near the peak the rollback's secant
 /// search then overshoots: at the paper's size (9457 disks, dt 41 ns) 1000 steps are 2.1 transits,
-/// and the run comes out Class I (UCS 332 MPa) where 2000 steps give Class II (301.6 MPa). Below
+/// and the axial strain keeps growing past the peak (UCS 332 MPa) where with 2000 steps it falls
+/// back (301.6 MPa; a fall that the old curve-only rule called Class II, not checked against
+/// measure::classify's followed-branch criteria). Below
 /// about 2,600 disks the rule gives 1000 steps, the value every figure at 1,000-2,000 disks in the
 /// docs uses.
 inline std::uint64_t rollback_interval(const loading_options& l, const paper_parameters& p,
@@ -321,14 +324,21 @@ struct ucs_results {
   std::optional<measure::elastic_constants> elastic_smoothed;
   double smoothing_window = 0;
   measure::behaviour behaviour = measure::behaviour::class_I;
+  /// @brief The post-peak fall that `behaviour` was read from (measure::describe_fall): its
+  /// recorded points, the retreat of the axial strain, the largest reloading and, with a log of
+  /// the control intervals, the intervals that end within it.
+  measure::post_peak_fall fall;
   std::size_t peak = 0;  ///< index of the peak in the curve
 };
 
 /// @brief UCS, E and nu (section 3.1) and the class read off the curve; with
 /// `smoothing_window` > 0 (s; the paper_ucs program gives four_transits) E and nu also on the
-/// curve averaged over that window.
+/// curve averaged over that window. The class is measure::classify's at its default thresholds,
+/// with the rig's log of the accepted control intervals `intervals` (rig::interval_log: pass it
+/// for a run under the rollback control, which logs them; empty, the intervals are not checked).
 inline ucs_results analyse(const std::vector<measure::curve_point>& curve,
-                           double smoothing_window = 0) {
+                           double smoothing_window = 0,
+                           const std::vector<measure::control_interval>& intervals = {}) {
   ucs_results r;
   r.peak = measure::peak_index(curve);
   r.ucs = curve[r.peak].axial_stress;
@@ -345,7 +355,8 @@ inline ucs_results analyse(const std::vector<measure::curve_point>& curve,
       // As a rule for the unsmoothed reading's reason, which elastic_error reports.
     }
   }
-  r.behaviour = measure::classify(curve);
+  r.fall = measure::describe_fall(curve, {}, intervals);
+  r.behaviour = measure::classify(r.fall);
   return r;
 }
 

@@ -26,6 +26,10 @@ struct rig {
   std::vector<measure::curve_point> curve;
   std::vector<std::array<double, 9>> local_axial;  ///< local axial strains at each point
   std::uint64_t intervals = 0, reruns = 0, rerun_steps = 0;
+  /// @brief The accepted control intervals, in order, for a controller that logs them
+  /// (control::rollback does; the axial and servo controls do not): measure::classify counts those
+  /// that end within the post-peak fall.
+  std::vector<measure::control_interval> interval_log;
 
   double axial_strain(const simulation<M>& s) const {
     return gauges.axial_strain(s.st.particles.x);
@@ -80,7 +84,7 @@ struct rig {
   template <class Ar, class Self>
   static void describe_fields(Ar& ar, Self& r) {
     auto& [bottom_, top_, width_, height_, top0_, gauges_, local_, local_gauges_, record_every_,
-           curve_, local_axial_, intervals_, reruns_, rerun_steps_] = r;
+           curve_, local_axial_, intervals_, reruns_, rerun_steps_, interval_log_] = r;
     ar(bottom_, "rig.bottom");
     ar(top_, "rig.top");
     ar(width_, "rig.width");
@@ -95,6 +99,7 @@ struct rig {
     ar(intervals_, "rig.intervals");
     ar(reruns_, "rig.reruns");
     ar(rerun_steps_, "rig.rerun_steps");
+    ar(interval_log_, "rig.interval_log");
   }
   template <class Ar>
   friend void describe(Ar& ar, rig& r) {

@@ -22,6 +22,10 @@ namespace rockdem::lab {
 /// controller.
 inline constexpr std::uint32_t controller_section_version = 2;
 
+/// @brief Format of the `rig` section: 2, with the rig's log of the accepted control intervals
+/// (rig::interval_log); a file of version 1 (without it) is refused by name.
+inline constexpr std::uint32_t rig_section_version = 2;
+
 /// @brief Add a compression run to a run checkpoint: the simulation (sections `state` and
 /// `time_step`, io::add_simulation), the rig, the controller's state and `run`. Call it where
 /// run_compression calls `between`.
@@ -34,7 +38,7 @@ void add_compression(io::run_checkpoint& c, const compression_test<M>& t,
     return std::move(w).bytes();
   };
   io::add_simulation(c, t.sim);
-  c.add("rig", 1, fields(t.rig, "rig"));
+  c.add("rig", rig_section_version, fields(t.rig, "rig"));
   c.add("controller", controller_section_version, fields(controller, "controller"));
   c.add("compression_run", 1, fields(run, "compression_run"));
 }
@@ -54,7 +58,7 @@ void load_compression(const io::run_checkpoint& c, compression_test<M>& t, Contr
            (sim.st.particles.size() == t.sim.st.particles.size() ? ", other radii)" : ")"));
   lab::rig<M> rig;
   {
-    io::section_reader in(c, "rig", 1);
+    io::section_reader in(c, "rig", rig_section_version);
     in(rig, "rig");
     in.finish();
     const std::size_t n = sim.st.particles.size();
@@ -71,6 +75,12 @@ void load_compression(const io::run_checkpoint& c, compression_test<M>& t, Contr
         rig.record_every == 0 || rig.curve.empty() ||
         (rig.local && rig.local_axial.size() != rig.curve.size()))
       in.fail("inconsistent rig (gauges, platens, record interval or curve)");
+    std::uint64_t previous = 0;
+    for (const auto& k : rig.interval_log) {
+      if (k.end_step < previous || k.end_step > sim.st.step || k.out_of_tolerance > 1)
+        in.fail("inconsistent rig (interval log)");
+      previous = k.end_step;
+    }
   }
   Controller ctl = controller;
   {
