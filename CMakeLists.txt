@@ -21,6 +21,7 @@ endif()
 option(ROCKDEM_BUILD_TESTS "Build the rockdem tests" ${PROJECT_IS_TOP_LEVEL})
 option(ROCKDEM_BUILD_EXAMPLES "Build the rockdem examples" ${PROJECT_IS_TOP_LEVEL})
 option(ROCKDEM_BUILD_BENCHMARKS "Build the rockdem benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(ROCKDEM_MPI "Build sweep and calibrate with MPI when an MPI library is found" ON)
 option(ROCKDEM_SANITIZE "Build rockdem's tests and examples with ASan and UBSan" OFF)
 # Off by default so that every build gives the published numbers bit for bit: with it, GCC
 # contracts a*b + c into fused multiply-adds, which changes the last bits of every result (and
@@ -56,6 +57,21 @@ if(nlohmann_json_FOUND)
   add_library(rockdem::io ALIAS rockdem_io)
   set_target_properties(rockdem_io PROPERTIES EXPORT_NAME io)
   target_link_libraries(rockdem_io INTERFACE rockdem nlohmann_json::nlohmann_json)
+endif()
+
+# MPI (Open MPI: libopenmpi-dev openmpi-bin), optional: with it the ensemble programs (sweep,
+# calibrate) spread their runs over MPI ranks (include/rockdem/ensemble/mpi_work_queue.hpp);
+# without it they run them on local processes and threads. Nothing else depends on it.
+set(ROCKDEM_HAVE_MPI OFF)
+if(ROCKDEM_MPI AND (ROCKDEM_BUILD_TESTS OR ROCKDEM_BUILD_EXAMPLES OR ROCKDEM_BUILD_BENCHMARKS))
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(ROCKDEM_HAVE_MPI ON)
+    add_library(rockdem_mpi INTERFACE) # our programs' and tests' link to MPI
+    target_link_libraries(rockdem_mpi INTERFACE rockdem MPI::MPI_CXX)
+    target_compile_definitions(rockdem_mpi INTERFACE ROCKDEM_HAVE_MPI=1)
+  endif()
+  message(STATUS "rockdem: MPI ${MPI_CXX_FOUND} (ensembles over MPI ranks: ${ROCKDEM_HAVE_MPI})")
 endif()
 
 # --- install and package config -------------------------------------------------------------------

@@ -44,3 +44,17 @@ foreach(source IN LISTS ROCKDEM_BENCHMARK_SOURCES)
   target_link_libraries(benchmark.${name} PRIVATE rockdem::io benchmark::benchmark
                                               rockdem_warnings)
 endforeach()
+
+# ensemble: the sweep program (and mpirun, where sweep is built with MPI) on 16 short runs.
+if(TARGET benchmark.ensemble)
+  if(TARGET sweep)
+    target_compile_definitions(benchmark.ensemble PRIVATE ROCKDEM_SWEEP="$<TARGET_FILE:sweep>")
+    add_dependencies(benchmark.ensemble sweep paper_ucs)
+    if(ROCKDEM_HAVE_MPI)
+      target_compile_definitions(benchmark.ensemble PRIVATE ROCKDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
+  else()
+    set_target_properties(benchmark.ensemble PROPERTIES EXCLUDE_FROM_ALL ON)
+    target_compile_definitions(benchmark.ensemble PRIVATE ROCKDEM_SWEEP="sweep")
+  endif()
+endif()

@@ -7,3 +7,8 @@ foreach(source IN LISTS ROCKDEM_EXAMPLE_SOURCES)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE rockdem::io rockdem_warnings rockdem_sanitizers)
 endforeach()
+# The ensemble programs spread their runs over MPI ranks where MPI is found (ROCKDEM_HAVE_MPI).
+if(ROCKDEM_HAVE_MPI)
+  target_link_libraries(sweep PRIVATE rockdem_mpi)
+  target_link_libraries(calibrate PRIVATE rockdem_mpi)
+endif()

@@ -4,10 +4,18 @@
 // the particle Young's modulus and Poisson's ratio and the bond tensile and shear strengths until
 // every target is met within its tolerance (lab/calibration.hpp), then runs the calibrated model
 // on --seeds packings and reports the mean and spread of its macro properties.
-// Writes into --out DIR: calibration.json (targets, achieved, parameters, trials, seeds) and
-// calibration_convergence.svg; prints one progress line per trial. Exit status 3 when a target
-// is not met (the message names it and the closest value reached).
+// Writes into --out DIR: calibration.json (targets, achieved, parameters, trials, seeds),
+// calibration_convergence.svg and timing.json (each trial's wall time); prints one progress line
+// per trial. Exit status 3 when a target is not met (the message names it and the closest value
+// reached).
+//
+// The simulations of a trial (every packing of --calibration_seeds, the compression and the
+// Brazilian test) and those of the --seeds study do not depend on each other: they run --jobs at
+// a time, and under mpirun (or srun) over the MPI ranks, --jobs on each. Every rank follows the
+// same iteration on the same results; calibration.json is the same, bit for bit, however the
+// simulations were spread.
 
+#include <rockdem/ensemble/work_queue.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/json.hpp>
 #include <rockdem/io/options.hpp>
@@ -15,8 +23,15 @@
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/calibration.hpp>
 
+#if ROCKDEM_HAVE_MPI
+#include <rockdem/ensemble/mpi_work_queue.hpp>
+#endif
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -39,6 +54,7 @@ struct parameters {
   std::int64_t max_trials = 20;
   std::int64_t seeds = 5;
   std::int64_t calibration_seeds = 1;
+  std::int64_t jobs = 1;
   double target_ucs_MPa = 195.1, target_E_GPa = 67.4, target_nu = 0.27, target_st_MPa = 15.5;
   double tol_ucs = 0.02, tol_E = 0.02, tol_nu = 0.01, tol_st = 0.03;
   double diameter_mm = 96;
@@ -49,7 +65,7 @@ io::options make_options(parameters& p) {
                 "Calibrate E_p, nu_p, sigma_c and tau_c to target UCS, E, nu and Brazilian "
                 "tensile strength (Shimizu et al. 2010, section 3.3); the Table 2 options are the "
                 "starting values.");
-  o.text("out", p.out, "output directory");
+  o.text("out", p.out, "output directory").run_setting();
   p.tests.model.add_to(o);
   o.real("target_ucs_MPa", p.target_ucs_MPa, 0, 1e6, "target UCS, MPa (Table 1)", true)
       .real("target_youngs_modulus_GPa", p.target_E_GPa, 0, 1e5, "target E, GPa (Table 1)", true)
@@ -82,7 +98,11 @@ io::options make_options(parameters& p) {
       .real("platen_velocity", p.tests.platen_velocity, 0, 100, "UCS test platen speed, m/s", true)
       .real("brazilian_velocity", p.tests.brazilian_velocity, 0, 100,
             "Brazilian test platen speed, m/s", true)
-      .real("diameter_mm", p.diameter_mm, 0, 1e4, "Brazilian disk diameter, mm (paper: 96)", true);
+      .real("diameter_mm", p.diameter_mm, 0, 1e4, "Brazilian disk diameter, mm (paper: 96)", true)
+      .integer("jobs", p.jobs, 1, 1024,
+               "simulations at a time on this machine (under MPI: on each rank); the results do "
+               "not depend on it")
+      .run_setting();
   return o;
 }
 
@@ -171,51 +191,114 @@ std::string convergence_svg(const lab::calibration_result& r, const lab::calibra
   return io::xy_svg(s, plot);
 }
 
-int run(parameters& p, io::options& opts) {
+// Where the simulations run: `jobs` threads here, and the other MPI ranks where there are.
+struct spread {
+  unsigned jobs = 1;
+  bool mpi = false;
+  int rank = 0;
+  std::size_t simulations = 0;  // run so far, for calibration.json
+
+  bool root() const { return rank == 0; }
+
+  // lab::run_macro_tests_averaged's map: task(k) for k < n, the longest first.
+  template <class Task>
+  std::vector<lab::macro_properties> operator()(std::size_t n, const std::vector<double>& cost,
+                                                Task&& task) {
+    const auto order = ensemble::longest_first(cost);
+    const auto one = [&](std::size_t k) {
+      const lab::macro_properties m = task(k);
+      std::string bytes(sizeof m, '\0');
+      std::memcpy(bytes.data(), &m, sizeof m);
+      return bytes;
+    };
+    const auto ignore = [](std::size_t, const std::string&) {};
+    std::vector<std::string> raw;
+#if ROCKDEM_HAVE_MPI
+    if (mpi)
+      raw = ensemble::run_mpi(MPI_COMM_WORLD, n, order, jobs, one, ignore);
+    else
+#endif
+      raw = ensemble::run_local(n, order, jobs, one, ignore);
+    std::vector<lab::macro_properties> out(n);
+    for (std::size_t k = 0; k < n; ++k) std::memcpy(&out[k], raw[k].data(), sizeof out[k]);
+    simulations += n;
+    return out;
+  }
+};
+
+int run(parameters& p, io::options& opts, spread& where) {
   apply_lists(p);
-  const fs::path out = io::make_output_directory(p.out);
+  // Rank 0 writes; the others compute beside it.
+  const fs::path out = where.root() ? io::make_output_directory(p.out) : fs::path(p.out);
   const lab::micro_parameters start = lab::micro_of(p.tests.model);
   const auto runner = [&](const lab::micro_parameters& m, const lab::measurement_request& req) {
-    return p.calibration_seeds == 1
-               ? lab::run_macro_tests(p.tests, m, req)
-               : lab::run_macro_tests_averaged(p.tests, m, req, p.calibration_seeds);
+    return lab::run_macro_tests_averaged(p.tests, m, req, p.calibration_seeds, where);
   };
-  std::fprintf(stderr, "calibrating on %lld particles, seed %lld (at most %lld trials)\n",
-               static_cast<long long>(p.tests.model.particles),
-               static_cast<long long>(p.tests.model.seed), static_cast<long long>(p.max_trials));
-  const lab::calibration_result r = lab::calibrate(
-      start, p.targets, p.calibration, runner,
-      [&](const lab::calibration_trial& tr, std::size_t k) {
-        std::fprintf(stderr, "%s\n",
-                     lab::describe(tr, k, p.calibration.max_trials, p.targets).c_str());
-      });
+  const auto say = [&](const std::string& line) {
+    if (where.root()) std::fprintf(stderr, "%s\n", line.c_str());
+  };
+  say("calibrating on " + std::to_string(p.tests.model.particles) + " particles, seed " +
+      std::to_string(p.tests.model.seed) +
+      (p.calibration_seeds > 1
+           ? " to " + std::to_string(p.tests.model.seed + p.calibration_seeds - 1)
+           : std::string()) +
+      " (at most " + std::to_string(p.max_trials) + " trials)");
+  const lab::calibration_result r =
+      lab::calibrate(start, p.targets, p.calibration, runner,
+                     [&](const lab::calibration_trial& tr, std::size_t k) {
+                       say(lab::describe(tr, k, p.calibration.max_trials, p.targets));
+                     });
   if (r.converged)
-    std::fprintf(stderr, "converged in %zu trials (best: trial %zu)\n", r.trials.size(),
-                 r.best + 1);
+    say("converged in " + std::to_string(r.trials.size()) + " trials (best: trial " +
+        std::to_string(r.best + 1) + ")");
   else
-    std::fprintf(stderr, "calibrate: not converged after %zu trials:\n%s\n", r.trials.size(),
-                 r.message.c_str());
+    say("calibrate: not converged after " + std::to_string(r.trials.size()) + " trials:\n" +
+        r.message);
+  const std::size_t calibration_simulations = where.simulations;
 
-  // The calibrated model on several packings.
-  std::vector<lab::macro_properties> runs;
+  // The calibrated model on several packings; the first is the best trial's when the calibration
+  // ran on one packing.
+  const auto seeds_t0 = std::chrono::steady_clock::now();
   std::vector<std::int64_t> seeds;
+  std::vector<lab::macro_test> tests;
   for (std::int64_t k = 0; k < p.seeds; ++k) {
-    lab::macro_test_settings s = p.tests;
-    s.model.seed = p.tests.model.seed + k;
-    lab::macro_properties m =
-        k == 0 && p.calibration_seeds == 1 ? r.achieved : lab::macro_properties{};
-    lab::measurement_request req{!std::isfinite(m.ucs), !std::isfinite(m.tensile_strength)};
-    if (req.compression || req.tension) {
-      const lab::macro_properties add = lab::run_macro_tests(s, r.parameters, req);
-      for (const lab::property q : lab::all_properties)
-        if (!std::isfinite(lab::get(m, q))) lab::get(m, q) = lab::get(add, q);
-    }
-    std::fprintf(stderr, "seed %lld: UCS %.1f MPa, E %.2f GPa, nu %.3f, sigma_t %.2f MPa\n",
-                 static_cast<long long>(s.model.seed), m.ucs / 1e6, m.youngs_modulus / 1e9,
-                 m.poissons_ratio, m.tensile_strength / 1e6);
-    runs.push_back(m);
-    seeds.push_back(s.model.seed);
+    seeds.push_back(p.tests.model.seed + k);
+    // The best trial's packing: only the tests its targets did not need.
+    lab::measurement_request req;
+    if (k == 0 && p.calibration_seeds == 1)
+      req = {!std::isfinite(r.achieved.ucs), !std::isfinite(r.achieved.tensile_strength)};
+    for (const lab::macro_test& t : lab::macro_tests(p.tests, req, 1))
+      tests.push_back({t.seed + k, t.tension});
   }
+  std::vector<double> cost;
+  for (const lab::macro_test& t : tests) cost.push_back(t.cost());
+  const std::vector<lab::macro_properties> results = where(tests.size(), cost, [&](std::size_t k) {
+    return lab::run_macro_test(p.tests, r.parameters, tests[k]);
+  });
+  std::vector<lab::macro_properties> runs;
+  for (std::size_t q = 0; q < seeds.size(); ++q) {
+    lab::macro_properties m =
+        q == 0 && p.calibration_seeds == 1 ? r.achieved : lab::macro_properties{};
+    std::vector<lab::macro_test> mine;
+    std::vector<lab::macro_properties> theirs;
+    for (std::size_t k = 0; k < tests.size(); ++k)
+      if (tests[k].seed == seeds[q]) mine.push_back(tests[k]), theirs.push_back(results[k]);
+    if (!mine.empty()) {
+      const lab::macro_properties add = lab::combine_macro_tests(mine, theirs);
+      for (const lab::property x : lab::all_properties)
+        if (!std::isfinite(lab::get(m, x))) lab::get(m, x) = lab::get(add, x);
+    }
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "seed %lld: UCS %.1f MPa, E %.2f GPa, nu %.3f, sigma_t %.2f MPa",
+                  static_cast<long long>(seeds[q]), m.ucs / 1e6, m.youngs_modulus / 1e9,
+                  m.poissons_ratio, m.tensile_strength / 1e6);
+    say(line);
+    runs.push_back(m);
+  }
+  const double seeds_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - seeds_t0).count();
+  if (!where.root()) return r.converged ? 0 : 3;
 
   io::json j = io::json::object();
   lab::add_json_members(j, r, p.targets);
@@ -224,10 +307,8 @@ int run(parameters& p, io::options& opts) {
   for (const std::string& k : split(p.fix))
     if (k != "none") fixed.push_back(k);
   j["fixed"] = std::move(fixed);
-  j["simulations"] =
-      r.trials.size() * ((p.targets.ucs.enabled || p.targets.youngs_modulus.enabled ||
-                          p.targets.poissons_ratio.enabled) +
-                         p.targets.tensile_strength.enabled);
+  j["simulations"] = calibration_simulations;  // of the trials
+  j["seed_simulations"] = where.simulations - calibration_simulations;
   io::json by_seed = io::json::object();
   by_seed["seeds"] = seeds;
   by_seed["runs"] = io::json::array();
@@ -248,7 +329,15 @@ int run(parameters& p, io::options& opts) {
       convergence_svg(r, p.targets,
                       "calibrate: " + std::to_string(p.tests.model.particles) +
                           " particles, seed " + std::to_string(p.tests.model.seed)));
-  std::fprintf(stderr, "wrote %s/{calibration.json,calibration_convergence.svg}\n", p.out.c_str());
+  io::json timing = io::json::object();
+  io::json trial_seconds = io::json::array();
+  for (const lab::calibration_trial& tr : r.trials) trial_seconds.push_back(tr.seconds);
+  timing["trial_wall_time_s"] = std::move(trial_seconds);
+  timing["seeds_wall_time_s"] = seeds_seconds;
+  timing["settings"] = opts.run_settings_json();
+  io::write_json_file(out / "timing.json", timing);
+  std::fprintf(stderr, "wrote %s/{calibration.json,calibration_convergence.svg,timing.json}\n",
+               p.out.c_str());
   std::printf("%s\n", io::json_text(j).c_str());
   return r.converged ? 0 : 3;
 }
@@ -257,9 +346,48 @@ int run(parameters& p, io::options& opts) {
 
 int main(int argc, char** argv) {
   parameters p;
-  return rockdem::io::guarded_main("calibrate", [&] {
+  spread where;
+#if ROCKDEM_HAVE_MPI
+  // Under a launcher (mpirun, srun): MPI, only the main thread calling it.
+  bool launched = false;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    launched = launched || std::getenv(v) != nullptr;
+  if (launched) {
+    int provided = 0;
+    if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS ||
+        provided < MPI_THREAD_FUNNELED) {
+      std::fprintf(stderr, "calibrate: error: MPI_Init_thread (MPI_THREAD_FUNNELED) failed\n");
+      return 1;
+    }
+    where.mpi = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &where.rank);
+  }
+#endif
+  const auto body = [&] {
     io::options o = make_options(p);
-    if (!o.parse(argc, argv, std::cout)) return 0;
-    return run(p, o);
-  });
+    std::ostringstream quiet;  // the usage text, from rank 0 only
+    if (!o.parse(argc, argv, where.root() ? std::cout : quiet)) return 0;
+    where.jobs = static_cast<unsigned>(p.jobs);
+    return run(p, o, where);
+  };
+  int code = 0;
+  if (where.root()) {
+    code = rockdem::io::guarded_main("calibrate", body);
+  } else {
+    try {  // the same error as rank 0's, which says it
+      code = body();
+    } catch (const parameter_error&) {
+      code = 2;
+    } catch (const std::exception&) {
+      code = 1;
+    }
+  }
+#if ROCKDEM_HAVE_MPI
+  if (where.mpi) {
+    // Bad input stops every rank the same way (each reads the same options); a failure during
+    // the run (a simulation that threw) reaches every rank through the work queue.
+    MPI_Finalize();
+  }
+#endif
+  return code;
 }

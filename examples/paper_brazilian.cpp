@@ -52,6 +52,7 @@ io::options make_options(parameters& p) {
                 "platens; sigma_t = 2 F_peak / (pi D).");
   p.model.add_to(o, false, true);
   o.text("out", p.out, "output directory")
+      .run_setting()
       .real("diameter_mm", p.diameter_mm, 0, 1e4, "disk diameter, mm (paper's model: 96)", true)
       .real("platen_velocity", p.platen_velocity, 0, 100, "top platen speed, m/s", true)
       .integer("interval", p.interval, 1, 100'000'000, "steps between progress reports")
@@ -164,7 +165,7 @@ int run(parameters& p) {
   j["peak_axial_strain"] = curve[ip].axial_strain;
   j["peak_step"] = curve[ip].step;
   j["diameter_m"] = D;
-  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, wall);
+  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step);
   j["stop_reason"] = std::string(lab::to_string(why));
   lab::summarize_cracks(j, log, curve[ip].step);
   j["parameters"] = make_options(p).to_json();
@@ -195,8 +196,10 @@ int run(parameters& p) {
       io::crack_map_svg(log.cracks, D, D, curve[ip].step,
                         "Brazilian test cracks (tensile filled, shear open)", &x0, &pk.packing.r));
   io::write_json_file(out / "summary.json", j);
+  io::write_json_file(out / "timing.json", lab::timing(pk, test.sim.st.step, wall, 0,
+                                                       make_options(p).run_settings_json()));
   std::fprintf(stderr,
-               "wrote %s/{curve.csv,cracks.csv,summary.json,crack_map.svg,"
+               "wrote %s/{curve.csv,cracks.csv,summary.json,timing.json,crack_map.svg,"
                "force_displacement.svg}\n",
                p.out.c_str());
   std::printf("%s\n", io::json_text(j).c_str());

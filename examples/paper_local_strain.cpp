@@ -50,7 +50,7 @@ int run(parameters& p, io::options& opts) {
       rc = 3;
     }
     const auto& r = o.test.rig;
-    const lab::ucs_results res = lab::analyse(r.curve);
+    const lab::ucs_results res = lab::analyse(r.curve, 0, r.interval_log);
     io::write_file_atomically(out / ("local_strain_" + control + ".csv"),
                               io::local_strain_csv(r.curve, r.local_axial));
     io::write_file_atomically(
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     io::options o("paper_local_strain",
                   "Local axial strains in a 3 x 3 grid under axial and radial strain control "
                   "(Shimizu et al. 2010, section 5.3, Fig 13-14).");
-    o.text("out", p.out, "output directory");
+    o.text("out", p.out, "output directory").run_setting();
     p.model.add_to(o);
     p.loading.add_to(o, false);
     if (!o.parse(argc, argv, std::cout)) return 0;

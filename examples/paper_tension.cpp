@@ -52,6 +52,7 @@ io::options make_options(parameters& p) {
                 "by rigid grips; the tensile strength is the peak pull on the top grip / width.");
   p.model.add_to(o, true, false);
   o.text("out", p.out, "output directory")
+      .run_setting()
       .real("grip_depth_mm", p.grip_depth_mm, 0, 1e4,
             "particles with centre this close to the top / bottom edge form the grips, mm "
             "(0: 3 r_max)")
@@ -184,7 +185,7 @@ int run(parameters& p) {
     j["youngs_modulus_GPa"] = modulus / 1e9;
   else
     j["youngs_modulus_GPa"] = nullptr;
-  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, wall);
+  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step);
   j["grip_particles_top"] = test.rig.top_grip.size();
   j["grip_particles_bottom"] = test.rig.bottom_grip.size();
   j["grip_depth_m"] = test.rig.grip_depth;
@@ -220,8 +221,10 @@ int run(parameters& p) {
       io::crack_map_svg(log.cracks, so.width, so.height, curve[ip].step,
                         "Tension test cracks (tensile filled, shear open)", &x0, &pk.packing.r));
   io::write_json_file(out / "summary.json", j);
+  io::write_json_file(out / "timing.json", lab::timing(pk, test.sim.st.step, wall, 0,
+                                                       make_options(p).run_settings_json()));
   std::fprintf(stderr,
-               "wrote %s/{curve.csv,cracks.csv,summary.json,crack_map.svg,"
+               "wrote %s/{curve.csv,cracks.csv,summary.json,timing.json,crack_map.svg,"
                "force_displacement.svg}\n",
                p.out.c_str());
   std::printf("%s\n", io::json_text(j).c_str());

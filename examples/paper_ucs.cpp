@@ -1,6 +1,7 @@
 // paper_ucs: the uniaxial compression test of Shimizu et al. (2010) on a bonded-disk specimen,
-// under axial strain control (Class I) or the paper's radial strain control with rollback
-// (Class II), or a continuous servo on radial strain, Okubo's combination or the AE energy.
+// under axial strain control (Class I) or the paper's radial strain control with rollback (for
+// Class II; summary.json's behaviour says whether the fall was followed), or a continuous servo on
+// radial strain, Okubo's combination or the AE energy.
 // Outputs go to --out DIR: curve.csv, cracks.csv, summary.json, stress_strain.svg,
 // crack_map.svg and, for ParaView, the time series particles_NNNN.vtk indexed by particles.pvd
 // and cracks_NNNN.vtk (the cracks so far) indexed by cracks.pvd. Run with --help for every
@@ -52,8 +53,9 @@ struct parameters {
 io::options make_options(parameters& p) {
   io::options o("paper_ucs",
                 "Uniaxial compression test of Shimizu et al. (2010): Class I under axial strain "
-                "control, Class II under radial strain control.");
-  o.text("out", p.out, "output directory");
+                "control; under radial strain control the platen backs off after the peak "
+                "(Class II where the fall is followed).");
+  o.text("out", p.out, "output directory").run_setting();
   p.model.add_to(o);
   p.loading.add_to(o);
   o.integer("snapshots", p.snapshots, 0, 1,
@@ -205,7 +207,8 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   progress(test.rig, o.wall_seconds, true);
 
   const auto& curve = test.rig.curve;
-  const lab::ucs_results res = lab::analyse(curve, lab::four_transits(p.model, test.rig.height));
+  const lab::ucs_results res =
+      lab::analyse(curve, lab::four_transits(p.model, test.rig.height), test.rig.interval_log);
   io::json j = io::json::object();
   j["ucs_MPa"] = res.ucs / 1e6;
   j["youngs_modulus_GPa"] = res.elastic ? res.elastic->youngs_modulus / 1e9 : NAN;
@@ -218,8 +221,17 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   j["poissons_ratio_smoothed"] = sm ? sm->poissons_ratio : NAN;
   j["smoothing_window_s"] = res.smoothing_window;
   j["behaviour"] = measure::to_string(res.behaviour);
+  // What the verdict was read from (measure::describe_fall): the fall from 95% to 50% of the peak.
+  j["fall_points"] = res.fall.points;
+  if (res.fall.intervals_logged)
+    j["fall_control_intervals"] = res.fall.intervals;
+  else
+    j["fall_control_intervals"] = nullptr;
+  j["fall_axial_strain_retreat"] = res.fall.retreat;
+  j["fall_max_rise"] = res.fall.max_rise;
+  j["fall_max_drop"] = res.fall.max_drop;
   j["control"] = p.loading.control;
-  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step, o.wall_seconds, test.rig.rerun_steps);
+  lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step);
   j["stop_reason"] = o.control_failure.empty() ? lab::to_string(o.why) : "control_failure";
   if (!o.control_failure.empty()) j["control_failure"] = o.control_failure;
   j["interval_steps"] = o.interval;  // --interval, or the automatic choice for 0
@@ -247,10 +259,15 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
                         "cracks, " + title + " (tensile filled, shear open)"));
   if (p.snapshots > 0) write_time_series(out, st, test.sim);
   io::write_json_file(out / "summary.json", j);
-  std::fprintf(stderr,
-               "wrote %s/{curve.csv,cracks.csv,summary.json,stress_strain.svg,crack_map.svg%s}\n",
-               p.out.c_str(),
-               p.snapshots > 0 ? ",particles.pvd,particles_*.vtk,cracks.pvd,cracks_*.vtk" : "");
+  io::write_json_file(out / "timing.json",
+                      lab::timing(pk, test.sim.st.step, o.wall_seconds, test.rig.rerun_steps,
+                                  make_options(p).run_settings_json()));
+  std::fprintf(
+      stderr,
+      "wrote "
+      "%s/{curve.csv,cracks.csv,summary.json,timing.json,stress_strain.svg,crack_map.svg%s}\n",
+      p.out.c_str(),
+      p.snapshots > 0 ? ",particles.pvd,particles_*.vtk,cracks.pvd,cracks_*.vtk" : "");
   std::printf("%s\n", io::json_text(j).c_str());
   return o.control_failure.empty() ? 0 : 3;
 }

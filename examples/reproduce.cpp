@@ -79,6 +79,7 @@ io::options make_options(parameters& p) {
                 "Reproduce Shimizu et al. (2010): calibrate to Table 1, then Tables 3 and 4 and "
                 "Figs 9-12 and 14, written as DOCS/reproduction.md with DOCS/img/repro-*.svg.");
   o.text("out", p.out, "output directory for the raw data (curves, cracks, summary.json)")
+      .run_setting()
       .text("docs", p.docs, "directory for reproduction.md and img/repro-*.svg (default: --out)");
   p.model.add_to(o);
   o.integer("max_trials", p.max_trials, 1, 1000, "calibration trials at most, per calibration")
@@ -263,7 +264,12 @@ struct ucs_run {
     return res.elastic_smoothed ? res.elastic_smoothed->youngs_modulus : NAN;
   }
   std::uint64_t peak_step() const { return curve[res.peak].step; }
+  bool class_I() const { return res.behaviour == measure::behaviour::class_I; }
   bool class_II() const { return res.behaviour == measure::behaviour::class_II; }
+  /// The axial strain fell back, but not along a followed branch (measure::classify).
+  bool failed_beyond_control() const {
+    return res.behaviour == measure::behaviour::failed_beyond_control;
+  }
 };
 
 /// Platen speeds above this at the peak make the peak an impact, not a quasi-static failure:
@@ -281,7 +287,7 @@ ucs_run run_ucs_once(const lab::paper_parameters& p, const std::string& control,
   u.curve = o.test.rig.curve;
   u.local = o.test.rig.local_axial;
   u.cracks = o.test.sim.st.log.cracks;
-  u.res = lab::analyse(u.curve, lab::four_transits(p, o.test.rig.height));
+  u.res = lab::analyse(u.curve, lab::four_transits(p, o.test.rig.height), o.test.rig.interval_log);
   u.width = o.test.rig.width;
   u.height = o.test.rig.height;
   u.wall = o.wall_seconds;
@@ -441,7 +447,10 @@ std::string convergence_svg(const lab::calibration_result& r, const lab::calibra
 // ---- the document -------------------------------------------------------------------------------
 
 std::string class_name(const ucs_run& u) {
-  return u.lost ? "control lost" : u.class_II() ? "Class II" : "Class I";
+  return u.lost                      ? "control lost"
+         : u.class_II()              ? "Class II"
+         : u.failed_beyond_control() ? "failed beyond control"
+                                     : "Class I";
 }
 /// The UCS of a run in MPa; for a run whose control was lost, the highest stress before and the
 /// impact peak.
@@ -462,6 +471,31 @@ std::size_t path_points(const ucs_run& u) {
   for (std::size_t k = u.res.peak + 1; k < u.curve.size(); ++k)
     n += u.curve[k].axial_stress < 0.95 * peak && u.curve[k].axial_stress > 0.5 * peak;
   return n;
+}
+
+/// What the post-peak curve of a radial-control run shows, after its class name.
+std::string radial_note(const ucs_run& u) {
+  if (u.lost) return "";
+  if (u.class_II())
+    return ": the platen backs off and the axial strain falls while the stress falls, along a "
+           "followed branch";
+  if (!u.failed_beyond_control()) return "";
+  if (path_points(u) == 0)
+    return ": the platen backs off and the axial strain falls back, but the stress falls from the "
+           "peak to below half of it between two recorded points, faster than the control, where "
+           "the paper's curve falls gradually";
+  const measure::classify_options o;
+  const auto& fall = u.res.fall;
+  return ": the platen backs off and the axial strain falls back, but the fall from 95% to 50% of "
+         "the peak is not followed (" +
+         std::to_string(fall.points) + " recorded points and " + std::to_string(fall.intervals) +
+         " accepted control intervals in it, the stress falling by up to " +
+         f(100 * fall.max_drop, 0) + "% of the peak between two points and reloading by up to " +
+         f(100 * fall.max_rise, 0) + "%; a followed fall has at least " +
+         std::to_string(o.min_points) + " points and " + std::to_string(o.min_intervals) +
+         " intervals, falls by at most " + f(100 * o.max_drop, 0) +
+         "% between two points and reloads by at most " + f(100 * o.max_rise, 0) +
+         "%), where the paper's curve falls gradually";
 }
 
 std::string local_row(const std::array<double, 9>& e) {
@@ -668,9 +702,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
         << " the tensile strength goes from " << f(lo.tensile / 1e6, 2) << " to "
         << f(hi.tensile / 1e6, 2) << " MPa (x" << f(hi.tensile / lo.tensile, 1) << ").";
     }
-    std::size_t axial_I = a.class_II() ? 0 : 1, radial_II = b.class_II() && !b.lost ? 1 : 0;
+    std::size_t axial_I = a.class_I() ? 1 : 0, radial_II = b.class_II() && !b.lost ? 1 : 0;
     for (const auto& c : r.cases) {
-      axial_I += !c.axial.class_II();
+      axial_I += c.axial.class_I();
       radial_II += c.radial.class_II() && !c.radial.lost;
     }
     d << " Of the " << r.cases.size() + 1 << " cases here, " << axial_I
@@ -681,17 +715,8 @@ std::string document(const parameters& p, const results& r, const std::string& c
   // --- figures
   d << "## Fig 9 and 11: the stress-strain curves\n\n"
     << "Case 1 (calibrated) under axial control (" << class_name(a)
-    << (a.class_II() ? "" : ": the axial strain keeps growing after the peak") << ") and under "
-    << "radial control (" << class_name(b)
-    << (b.class_II() ? (path_points(b) > 0
-                            ? ": the platen backs off and the axial strain falls while the stress "
-                              "falls"
-                            : ": the platen backs off and the axial strain falls back, but the "
-                              "stress falls from the peak to below half of it between two "
-                              "recorded points, faster than the control, where the paper's "
-                              "curve falls gradually")
-                     : "")
-    << "):\n\n"
+    << (a.class_I() ? ": the axial strain keeps growing after the peak" : "") << ") and under "
+    << "radial control (" << class_name(b) << radial_note(b) << "):\n\n"
     << "![Fig 9a](img/repro-fig9-axial.svg) ![Fig 9b](img/repro-fig9-radial.svg)\n\n";
   if (!r.cases.empty())
     d << "Cases 1-5 (Fig 11), axial and radial control:\n\n"
@@ -864,24 +889,30 @@ std::string document(const parameters& p, const results& r, const std::string& c
     << " (UCS " << pct(b.res.ucs, a.res.ucs, 1) << ", E " << pct(b.E(), a.E(), 1) << "; paper "
     << pct(T3.ucs_radial, T3.ucs_axial, 1) << ", " << pct(T3.E_radial, T3.E_axial, 1) << ").";
   {
-    std::size_t jumps = 0, lost = 0;
+    std::size_t jumps = 0, unfollowed = 0, lost = 0, growing = 0;
     std::string followed;
     for (const auto& [name, u] : radial_runs) {
       if (u->lost) {
         ++lost;
-        continue;
-      }
-      if (path_points(*u) == 0)
-        ++jumps;
-      else
+      } else if (u->class_II()) {
         followed += (followed.empty() ? "" : ", ") + name;
+      } else if (u->failed_beyond_control()) {
+        ++(path_points(*u) == 0 ? jumps : unfollowed);
+      } else {
+        ++growing;
+      }
     }
     d << " Of " << radial_runs.size() << " radial-control runs, " << jumps
       << " fell from the peak to below half of it between two recorded points (200 steps), "
          "faster than the control can follow, "
-      << lost << " lost control (an impact at the platen speed limit), and the rest ("
-      << (followed.empty() ? std::string("none") : followed)
-      << ") followed a post-peak path; the paper's Fig 9b and 11b fall gradually. The radial "
+      << unfollowed
+      << " fell back along a path the control did not follow (between 95% and 50% of the peak "
+         "fewer than 20 recorded points or 10 accepted control intervals, a fall of more than "
+         "10% of the peak between two points, or reloading by more than 5% of it), "
+      << lost << " lost control (an impact at the platen speed limit), " << growing
+      << " were Class I, and the rest (" << (followed.empty() ? std::string("none") : followed)
+      << ") were Class II along a followed post-peak path; the paper's Fig 9b and 11b fall "
+         "gradually. The radial "
          "control is the paper's, but its interval is shorter ("
       << b.interval
       << " steps) and the radial "

@@ -42,7 +42,15 @@ if [[ $what == all || $what == tidy ]]; then
   # The translation unit lies in the build directory, under the repository, so that clang-tidy
   # finds the top-level .clang-tidy; it includes every header, the Odeint adapter too.
   tu=$build/analyse_all_headers.cpp
-  (cd include && find rockdem -name '*.hpp' | LC_ALL=C sort | sed 's/.*/#include <&>/') >"$tu"
+  # The MPI work queue only where the flags find <mpi.h> (a build with MPI).
+  skip=rockdem/ensemble/mpi_work_queue.hpp
+  for f in "${flags[@]}"; do
+    d=${f#-I}
+    d=${d#-isystem }
+    [[ -f $d/mpi.h ]] && skip=none
+  done
+  (cd include && find rockdem -name '*.hpp' | LC_ALL=C sort | grep -vxF "$skip" |
+    sed 's/.*/#include <&>/') >"$tu"
   echo "analyse.sh: clang-tidy on $(wc -l <"$tu") headers"
   start=$SECONDS
   if ! clang-tidy --quiet "$tu" -- "${flags[@]}" -I"$root/include" >"$build/clang-tidy.log" 2>&1 ||

@@ -7,6 +7,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 packages=(cmake g++ make libeigen3-dev nlohmann-json3-dev libboost-dev doctest-dev
   libbenchmark-dev)
+# More packages, space-separated: ROCKDEM_EXTRA_PACKAGES="libopenmpi-dev openmpi-bin" (.ci/run's
+# MPI, for the ensemble programs' mpirun tests).
+read -r -a extra <<<"${ROCKDEM_EXTRA_PACKAGES:-}"
+packages+=("${extra[@]}")
 
 installed() { dpkg -s "$1" 2>/dev/null | grep -q '^Status: install ok installed'; }
 

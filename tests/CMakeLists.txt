@@ -50,6 +50,10 @@ endforeach()
 file(GLOB_RECURSE ROCKDEM_HEADERS CONFIGURE_DEPENDS
   RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/rockdem/*.hpp)
 set(self_contained_sources)
+# The MPI work queue needs <mpi.h>: compiled with MPI where it is found, left out otherwise.
+if(NOT ROCKDEM_HAVE_MPI)
+  list(REMOVE_ITEM ROCKDEM_HEADERS rockdem/ensemble/mpi_work_queue.hpp)
+endif()
 foreach(header IN LISTS ROCKDEM_HEADERS)
   string(REGEX REPLACE "\\.hpp$" ".cpp" generated "${CMAKE_CURRENT_BINARY_DIR}/self_contained/${header}")
   file(CONFIGURE OUTPUT ${generated} CONTENT "#include <${header}>\n")
@@ -59,6 +63,9 @@ rockdem_add_test(static.all_headers
   ${CMAKE_CURRENT_SOURCE_DIR}/static/all_headers.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/static/all_headers_2.cpp
   ${self_contained_sources})
+if(ROCKDEM_HAVE_MPI)
+  target_link_libraries(static.all_headers PRIVATE rockdem_mpi)
+endif()
 
 # --- consumers: rockdem used from another CMake project -------------------------------------------
 # consumer.find_package: install this build tree into a prefix, then find_package(rockdem) there.
@@ -116,6 +123,23 @@ if(ROCKDEM_BUILD_EXAMPLES)
   # positive UCS, E, nu and the class, and these are paper_ucs's on the same specimen.
   rockdem_example_script(minimal minimal.sh
     $<TARGET_FILE:minimal> $<TARGET_FILE:paper_ucs> ${CMAKE_CURRENT_BINARY_DIR}/examples/minimal)
+
+  # examples.sweep: the sweep program's modes (--jobs 1 and 2, --index, mpirun -np 2 where built
+  # with MPI) give the same outputs byte for byte; a failed run, a killed and restarted sweep,
+  # bad sweep files.
+  if(ROCKDEM_HAVE_MPI) # the launcher of the two tests below; "none": they skip the MPI part
+    set(sweep_launcher ${MPIEXEC_EXECUTABLE})
+  else()
+    set(sweep_launcher none)
+  endif()
+  rockdem_example_script(sweep sweep.sh
+    $<TARGET_FILE:sweep> ${CMAKE_CURRENT_BINARY_DIR}/examples/sweep ${sweep_launcher})
+
+  # examples.calibrate_ranks: calibrate's calibration.json is the same byte for byte with its
+  # simulations run in turn, on two threads and over two MPI ranks (where built with MPI).
+  rockdem_example_script(calibrate_ranks calibrate_ranks.sh
+    $<TARGET_FILE:calibrate> ${CMAKE_CURRENT_BINARY_DIR}/examples/calibrate_ranks
+    ${sweep_launcher})
 endif()
 
 # --- tutorials: the programs and tests of docs/tutorials/, and their pages' code blocks ---------

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -94,7 +95,18 @@ public:
     return *this;
   }
 
-  /// @brief Fill the table from argv. Returns false if --help was given (usage printed to `out`).
+  /// @brief Mark the parameter registered last as a run setting: where or how the program runs
+  /// (its output directory, its thread count), not what it computes. Run settings stay out of
+  /// to_json(), so that a summary is the same for the same computation wherever it ran.
+  options& run_setting() {
+    if (entries_.empty()) throw std::logic_error("options::run_setting: no parameter yet");
+    entries_.back().setting = true;
+    return *this;
+  }
+
+  /// @brief Fill the table from argv. Returns false if --help was given (usage printed to `out`)
+  /// or --check (every flag and the config file read and checked, nothing run: how a sweep
+  /// checks its runs before it starts them); check_only() then tells which.
   /// `--config FILE` is read first, wherever it appears; the other flags then override it. A
   /// flag's value is the next argument, or follows `=`; a next argument that starts with `--`
   /// is taken for a forgotten value (negative numbers have one dash).
@@ -107,6 +119,10 @@ public:
       if (a == "--help" || a == "-h") {
         out << usage();
         return false;
+      }
+      if (a == "--check") {
+        check_ = true;
+        continue;
       }
       if (a.substr(0, 2) != "--" || a.size() == 2)
         throw parameter_error("unexpected argument '" + detail::printable(a) + "' (see --help)");
@@ -135,8 +151,11 @@ public:
     }
     if (have_config) load_config(config);
     for (const auto& [name, value] : flags) set_from_text(*find(name), value, "--" + name);
-    return true;
+    return !check_;
   }
+
+  /// @brief Whether the last parse() met --check.
+  bool check_only() const { return check_; }
 
   /// @brief Read a flat JSON config file (apply_config); errors name the file.
   void load_config(const std::string& path) {
@@ -183,6 +202,8 @@ public:
     std::ostringstream u;
     u << "usage: " << program_ << " [--name value ...] [--config FILE]\n" << summary_ << "\n\n";
     u << "  --help                 this text\n";
+    u << "  --check                read and check the options, run nothing (exit status 0: "
+         "valid)\n";
     u << "  --config FILE          flat JSON object {\"name\": value, ...} with any of the "
          "options below; flags override it\n";
     for (const auto& e : entries_) {
@@ -204,10 +225,17 @@ public:
   /// @brief Every parameter and its value as a JSON object in registration order, numbers as
   /// numbers and text as strings: the `parameters` of a summary.json, which reads back as a
   /// --config file of the same program. A text option left empty (not given: a text value
-  /// cannot be empty) is left out.
-  json to_json() const {
+  /// cannot be empty) is left out, and so are the run settings (run_setting()).
+  json to_json() const { return values(false); }
+
+  /// @brief The run settings and their values (the complement of to_json()).
+  json run_settings_json() const { return values(true); }
+
+private:
+  json values(bool settings) const {
     json j = json::object();
     for (const auto& e : entries_) {
+      if (e.setting != settings) continue;
       if (e.k == kind::real)
         j[e.name] = *e.d;
       else if (e.k == kind::integer)
@@ -218,7 +246,6 @@ public:
     return j;
   }
 
-private:
   enum class kind { real, integer, text, choice };
   struct entry {
     std::string name, help;
@@ -230,8 +257,10 @@ private:
     bool open_lo = false;
     std::int64_t ilo = 0, ihi = 0;  // integer bounds, exact
     std::vector<std::string> choices;
+    bool setting = false;  // run_setting(): left out of to_json()
   };
   std::string program_, summary_;
+  bool check_ = false;
   std::vector<entry> entries_;
 
   static entry make(std::string name, std::string help, kind k) {

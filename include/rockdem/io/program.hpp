@@ -59,6 +59,30 @@ inline std::filesystem::path make_output_directory(const std::string& dir) {
   return out;
 }
 
+/// @brief Check, without creating anything, that make_output_directory(`dir`) can succeed: the
+/// deepest existing level of `dir` is a directory this process may write into. For a program
+/// that must refuse bad input before it makes its output directory (a sweep checks its runs
+/// first) and still name a bad --out first. The same messages as make_output_directory.
+inline void check_output_directory(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const auto fail = [&](const std::string& why) {
+    throw parameter_error("--out " + detail::printable(dir) + ": " + why);
+  };
+  if (dir.empty()) fail("empty path");
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(dir), ec);
+  if (ec) fail("cannot create the directory (" + ec.message() + ")");
+  while (!fs::exists(fs::symlink_status(p, ec)) && p != p.parent_path()) p = p.parent_path();
+  if (!fs::is_directory(p, ec))
+    fail(p == fs::absolute(fs::path(dir), ec) ? std::string("not a directory")
+                                              : std::string("cannot create the directory (") +
+                                                    std::system_category().message(ENOTDIR) + ")");
+  if (::access(p.c_str(), W_OK | X_OK) != 0) {
+    const int err = errno;
+    fail("cannot write into the directory (" + std::system_category().message(err) + ")");
+  }
+}
+
 /// @brief Run `body()` (which returns the exit code), turning exceptions into one line on stderr
 /// (control characters in the message, say from a file name, escaped): parameter_error, bad
 /// input found before any work, exits with 2 on a line of its own; anything else exits with 1,

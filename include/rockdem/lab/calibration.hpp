@@ -62,6 +62,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -749,14 +750,42 @@ struct macro_test_settings {
   double brazilian_stop_fraction = 0.8;
 };
 
-/// @brief The macro properties of micro parameters `m`: UCS, E and nu from an axial-control UCS
-/// test (section 3.1 secants), the tensile strength from a Brazilian test on a disk with the
-/// same particle count (section 4.2), each only when `req` asks for it.
-inline macro_properties run_macro_tests(const macro_test_settings& s, const micro_parameters& m,
-                                        const measurement_request& req) {
+/// @brief One simulation of a calibration trial: the compression test (UCS, E, nu) or the
+/// Brazilian test (tensile strength) of one packing. A trial's simulations do not depend on each
+/// other: a runner may run them in any order, anywhere (ensemble/work_queue.hpp,
+/// ensemble/mpi_work_queue.hpp), and combine_macro_tests gives the same bits.
+struct macro_test {
+  std::int64_t seed = 1;
+  bool tension = false;  ///< the Brazilian test; otherwise the compression test
+  /// @brief Its expected length relative to the other (for handing out the longest first): the
+  /// Brazilian disk of the same particle count needs about half the steps.
+  double cost() const { return tension ? 0.5 : 1.0; }
+};
+
+/// @brief The simulations of one trial on `packings` packings (seeds s.model.seed, +1, ...):
+/// for each packing the compression test when `req` asks for it, then the Brazilian test.
+inline std::vector<macro_test> macro_tests(const macro_test_settings& s,
+                                           const measurement_request& req, std::int64_t packings) {
+  if (packings < 1)
+    throw parameter_error("packings = " + std::to_string(packings) +
+                          " is outside the allowed range [1, inf)");
+  std::vector<macro_test> t;
+  for (std::int64_t k = 0; k < packings; ++k) {
+    if (req.compression) t.push_back({s.model.seed + k, false});
+    if (req.tension) t.push_back({s.model.seed + k, true});
+  }
+  return t;
+}
+
+/// @brief Run one simulation `t` of micro parameters `m`: an axial-control UCS test (section 3.1
+/// secants) or a Brazilian test on a disk with the UCS model's particle count (section 4.2).
+/// Only the properties that test measures are set.
+inline macro_properties run_macro_test(const macro_test_settings& s, const micro_parameters& m,
+                                       const macro_test& t) {
   macro_properties out;
-  const paper_parameters p = with_micro(s.model, m);
-  if (req.compression) {
+  paper_parameters p = with_micro(s.model, m);
+  p.seed = t.seed;
+  if (!t.tension) {
     loading_options l;
     l.control = "axial";
     l.platen_velocity = s.platen_velocity;
@@ -769,8 +798,7 @@ inline macro_properties run_macro_tests(const macro_test_settings& s, const micr
       out.youngs_modulus = r.elastic->youngs_modulus;
       out.poissons_ratio = r.elastic->poissons_ratio;
     }
-  }
-  if (req.tension) {
+  } else {
     disk_options d;
     d.diameter = s.diameter;
     d.particles = static_cast<std::size_t>(p.particles);
@@ -790,21 +818,29 @@ inline macro_properties run_macro_tests(const macro_test_settings& s, const micr
   return out;
 }
 
-/// @brief run_macro_tests on `packings` packings (seeds s.model.seed, +1, ...), each property
-/// averaged over those where it could be measured: a calibration on this runner fits the model
-/// rather than one packing of it.
-inline macro_properties run_macro_tests_averaged(const macro_test_settings& s,
-                                                 const micro_parameters& m,
-                                                 const measurement_request& req,
-                                                 std::int64_t packings) {
-  if (packings < 1)
-    throw parameter_error("packings = " + std::to_string(packings) +
-                          " is outside the allowed range [1, inf)");
+/// @brief The trial's properties from the results of its simulations (`results[k]` of
+/// `tests[k]`): each property averaged, in seed order, over the packings where it could be
+/// measured (NaN where none could).
+inline macro_properties combine_macro_tests(const std::vector<macro_test>& tests,
+                                            const std::vector<macro_properties>& results) {
+  if (tests.size() != results.size())
+    throw std::invalid_argument("combine_macro_tests: one result per test");
+  // One entry per packing, its compression and Brazilian results together.
+  std::vector<std::int64_t> seeds;
   std::vector<macro_properties> runs;
-  for (std::int64_t k = 0; k < packings; ++k) {
-    macro_test_settings sk = s;
-    sk.model.seed = s.model.seed + k;
-    runs.push_back(run_macro_tests(sk, m, req));
+  for (std::size_t k = 0; k < tests.size(); ++k) {
+    const auto at = std::find(seeds.begin(), seeds.end(), tests[k].seed);
+    const std::size_t q = static_cast<std::size_t>(at - seeds.begin());
+    if (at == seeds.end()) seeds.push_back(tests[k].seed), runs.emplace_back();
+    macro_properties& r = runs[q];
+    const macro_properties& x = results[k];
+    if (tests[k].tension) {
+      r.tensile_strength = x.tensile_strength;
+    } else {
+      r.ucs = x.ucs;
+      r.youngs_modulus = x.youngs_modulus;
+      r.poissons_ratio = x.poissons_ratio;
+    }
   }
   macro_properties mean;
   for (const property p : all_properties) {
@@ -815,6 +851,41 @@ inline macro_properties run_macro_tests_averaged(const macro_test_settings& s,
     if (n > 0) get(mean, p) = sum / n;
   }
   return mean;
+}
+
+/// @brief How the simulations of a trial run when no other way is given: one after the other.
+struct run_in_order {
+  template <class Task>
+  std::vector<macro_properties> operator()(std::size_t n, const std::vector<double>&,
+                                           Task&& task) const {
+    std::vector<macro_properties> out;
+    for (std::size_t k = 0; k < n; ++k) out.push_back(task(k));
+    return out;
+  }
+};
+
+/// @brief The macro properties of micro parameters `m` on `packings` packings (seeds
+/// s.model.seed, +1, ...), each averaged over those where it could be measured: a calibration on
+/// this runner fits the model rather than one packing of it. `map(n, cost, task)` runs task(k)
+/// for k < n (`cost[k]`: its expected length) and returns the results by k: one after the other
+/// (run_in_order), on threads or over MPI ranks; the results are the same bits.
+template <class Map = run_in_order>
+macro_properties run_macro_tests_averaged(const macro_test_settings& s, const micro_parameters& m,
+                                          const measurement_request& req, std::int64_t packings,
+                                          Map&& map = {}) {
+  const std::vector<macro_test> tests = macro_tests(s, req, packings);
+  std::vector<double> cost;
+  for (const macro_test& t : tests) cost.push_back(t.cost());
+  const std::vector<macro_properties> results =
+      map(tests.size(), cost, [&](std::size_t k) { return run_macro_test(s, m, tests[k]); });
+  return combine_macro_tests(tests, results);
+}
+
+/// @brief The macro properties of micro parameters `m` on the packing s.model.seed, each only
+/// when `req` asks for it: run_macro_tests_averaged on one packing.
+inline macro_properties run_macro_tests(const macro_test_settings& s, const micro_parameters& m,
+                                        const measurement_request& req) {
+  return run_macro_tests_averaged(s, m, req, 1);
 }
 
 /// @brief The four properties as a JSON object in the units of Table 1 (MPa, GPa); null where
@@ -837,7 +908,8 @@ inline io::json to_json(const micro_parameters& m) {
 }
 /// @brief The members `targets`, `tolerances`, `tolerance_kind`, `calibrated`, `achieved`,
 /// `parameters`, `converged`, `message`, `unmet`, `best_trial` and `trials` (one entry per
-/// simulation: its parameters, results, errors, merit, wall time) of a calibration, added to
+/// trial: its parameters, results, errors, merit; the wall times are the caller's, for a
+/// timing.json: they differ from run to run) of a calibration, added to
 /// the object `j`.
 inline void add_json_members(io::json& j, const calibration_result& r,
                              const calibration_targets& t) {
@@ -886,7 +958,6 @@ inline void add_json_members(io::json& j, const calibration_result& r,
     e["errors"] = std::move(errors);
     e["merit"] = tr.merit;
     e["met"] = tr.met;
-    e["wall_time_s"] = tr.seconds;
     trials.push_back(std::move(e));
   }
   j["trials"] = std::move(trials);

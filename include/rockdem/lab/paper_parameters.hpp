@@ -56,7 +56,8 @@ struct paper_parameters {
     o.real("damping_ratio", damping_ratio, 0, 10, "fraction of critical damping (eq 6, 22)")
         .real("time_step_fraction", time_step_fraction, 0, 1, "time step / stable bound", true)
         .integer("threads", threads, 1, 256,
-                 "worker threads of the step (the results do not depend on it)");
+                 "worker threads of the step (the results do not depend on it)")
+        .run_setting();
   }
 
   rockdem::laws<paper_model> make_laws() const {

@@ -10,26 +10,38 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 
 namespace rockdem::lab {
 
-/// @brief Specimen (count, bonds, porosity, coordination, packing time, radii) and run (time step,
-/// accepted steps, wall time, ns per particle-step counting `rerun_steps` too) members.
-inline void summarize_run(io::json& j, const packed_specimen& pk, double dt, std::uint64_t steps,
-                          double wall_seconds, std::uint64_t rerun_steps = 0) {
+/// @brief Specimen (count, bonds, porosity, coordination, radii) and run (time step, accepted
+/// steps) members: facts of the computation alone, the same wherever and on how many threads it
+/// ran. The wall-clock facts go to timing() (a program's timing.json).
+inline void summarize_run(io::json& j, const packed_specimen& pk, double dt, std::uint64_t steps) {
   j["particles"] = pk.stats.particles;
   j["bonds"] = pk.stats.bonds;
   j["porosity"] = pk.stats.porosity;
   j["mean_coordination"] = pk.stats.mean_coordination;
-  j["packing_time_s"] = pk.seconds;
   j["r_min_m"] = pk.r_min;
   j["r_max_m"] = pk.r_max;
   j["time_step_s"] = dt;
   j["steps"] = steps;
+}
+
+/// @brief What a run cost on the machine it ran on: the packing's and the loading's wall time and
+/// the ns per particle-step (counting `rerun_steps` too), beside the program's run settings
+/// (`settings`: output directory, threads; io::options::run_settings_json()). A program writes
+/// it as timing.json, apart from summary.json, whose bits depend on the options alone.
+inline io::json timing(const packed_specimen& pk, std::uint64_t steps, double wall_seconds,
+                       std::uint64_t rerun_steps, io::json settings) {
+  io::json j = io::json::object();
+  j["packing_time_s"] = pk.seconds;
   j["wall_time_s"] = wall_seconds;
   j["ns_per_particle_step"] = wall_seconds * 1e9 /
                               static_cast<double>(std::max<std::uint64_t>(1, steps + rerun_steps)) /
                               static_cast<double>(pk.stats.particles);
+  j["settings"] = std::move(settings);
+  return j;
 }
 
 /// @brief The crack counts: `tensile_cracks`, `shear_cracks` (section 2.2's modes), the same up
