@@ -67,7 +67,7 @@ io::options make_options(parameters& p) {
             "with --grid: options of every run, a JSON object such as '{\"particles\": 500}'")
       .text("out", p.out, "output directory of the sweep")
       .integer("jobs", p.jobs, 1, 1024, "runs at a time on this machine (under MPI: on each rank)")
-      .integer("index", p.index, -1, 999'999,
+      .integer("index", p.index, -1, 99'999,
                "run only the run with this 0-based index (-1: all), e.g. $SLURM_ARRAY_TASK_ID")
       .integer("list", p.list, 0, 1, "1: print the runs (index, name, cost, flags) and exit")
       .integer("retry_failed", p.retry_failed, 0, 1,
@@ -391,7 +391,7 @@ std::vector<ensemble::sweep_run> read_plan(const parameters& p, const std::strin
     try {
       common = io::json::parse(p.options);
     } catch (const io::json::exception& e) {
-      throw parameter_error(std::string("--options: not valid JSON (") + e.what() + ")");
+      throw parameter_error("--options: not valid JSON (" + io::detail::printable(e.what()) + ")");
     }
     if (!common.is_object()) throw parameter_error("--options: must be a JSON object");
   }

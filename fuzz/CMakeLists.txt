@@ -7,6 +7,7 @@
 #
 #   config_reader       flat-JSON config files and command lines (io/options.hpp)
 #   checkpoint_reader   state and run checkpoints (io/checkpoint.hpp)
+#   sweep_reader        sweep files (ensemble/sweep_plan.hpp)
 #   make_seeds          writes valid checkpoints (the checkpoint seeds of fuzz/corpus/)
 #
 # With -DROCKDEM_FUZZ_COVERAGE=ON the targets are built for llvm-cov instead (scripts/fuzz.sh
@@ -32,7 +33,7 @@ else()
   set(ROCKDEM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                          -fno-omit-frame-pointer)
 endif()
-foreach(target IN ITEMS config_reader checkpoint_reader)
+foreach(target IN ITEMS config_reader checkpoint_reader sweep_reader)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE rockdem::io)
   target_compile_options(${target} PRIVATE ${ROCKDEM_FUZZ_FLAGS} -Wall -Wextra)

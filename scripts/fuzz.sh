@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Fuzz the input readers with libFuzzer (clang, ASan + UBSan): fuzz/config_reader.cpp (flat-JSON
-# config files and command lines, io/options.hpp) and fuzz/checkpoint_reader.cpp (state and run
-# checkpoints, io/checkpoint.hpp), each for a bounded time, starting from the checked-in seed
-# corpus fuzz/corpus/<target>/.
+# config files and command lines, io/options.hpp), fuzz/checkpoint_reader.cpp (state and run
+# checkpoints, io/checkpoint.hpp) and fuzz/sweep_reader.cpp (sweep files,
+# ensemble/sweep_plan.hpp), each for a bounded time, starting from the checked-in seed corpus
+# fuzz/corpus/<target>/.
 #
-#   bash scripts/fuzz.sh [SECONDS] [TARGET...]     (default: 60 s each, both targets)
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]     (default: 60 s each, every target)
 #   bash scripts/fuzz.sh --coverage [0] [TARGET...] (line coverage of the readers by the corpus)
 #
 # Installs clang and the fuzzer runtime with apt-get when they are missing (Debian/Ubuntu), and
@@ -24,7 +25,7 @@ fi
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(config_reader checkpoint_reader)
+[[ ${#targets[@]} -gt 0 ]] || targets=(config_reader checkpoint_reader sweep_reader)
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 
 have_fuzzer() {

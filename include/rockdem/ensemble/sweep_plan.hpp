@@ -53,7 +53,7 @@ inline constexpr std::array<std::string_view, 4> sweep_programs = {"paper_ucs", 
                                                                    "paper_tension", "calibrate"};
 
 /// @brief The most runs one sweep may hold.
-inline constexpr std::size_t max_sweep_runs = 1'000'000;
+inline constexpr std::size_t max_sweep_runs = 100'000;
 
 /// @brief One run: a program, its options (scalars, in the order given) and its expected cost.
 struct sweep_run {
@@ -242,7 +242,7 @@ inline std::vector<sweep_run> parse_sweep(std::string_view text, const std::stri
   try {
     spec = io::json::parse(text);
   } catch (const io::json::exception& e) {
-    d::fail(source, std::string("not valid JSON (") + e.what() + ")");
+    d::fail(source, "not valid JSON (" + io::detail::printable(e.what()) + ")");
   }
   if (!spec.is_object()) d::fail(source, "a sweep file holds one JSON object");
   for (const auto& [k, v] : spec.items())
