@@ -447,16 +447,18 @@ int run_sweep(const parameters& p, sweep_context& c, Distribute&& distribute) {
 
   double total_cost = 0, done_cost = 0;
   for (const double x : cost) total_cost += x;
-  std::size_t done = 0, failed = 0;
-  for (const auto& r : records)
+  std::size_t recorded = 0, failed = 0;  // runs with a record (this start's or an earlier one's)
+  for (const auto& r : records) {
+    recorded += r.has_value();
     if (r && (*r)["status"] != "ok") ++failed;
+  }
   if (c.env.root() && already > 0)
     std::fprintf(stderr, "sweep: %zu of %zu runs already complete, %zu to run\n", already, n,
                  pending.size());
   const auto finished = [&](std::size_t k, const std::string& text) {
     const std::size_t i = pending[k];
     records[i] = io::json::parse(text);
-    ++done;
+    ++recorded;
     done_cost += cost[k];
     if ((*records[i])["status"] != "ok") {
       ++failed;
@@ -468,7 +470,7 @@ int run_sweep(const parameters& p, sweep_context& c, Distribute&& distribute) {
     const double elapsed = seconds_since(t0);
     const double left = done_cost > 0 ? elapsed * (total_cost - done_cost) / done_cost : 0;
     std::fprintf(stderr, "sweep: %zu/%zu done, %zu failed, elapsed %.1f s, left ~%.0f s\n",
-                 already + done, n, failed, elapsed, left);
+                 recorded, n, failed, elapsed, left);
   };
   distribute(pending, order, finished);
   if (!c.env.root()) return 0;

@@ -8,12 +8,12 @@
 #include "rockdem/core/error.hpp"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -49,6 +49,7 @@ inline child_status run_child(const std::filesystem::path& program,
   storage.push_back(prog);
   for (const std::string& a : args) storage.push_back(a);
   std::vector<char*> argv;
+  argv.reserve(storage.size() + 1);
   for (std::string& s : storage) argv.push_back(s.data());
   argv.push_back(nullptr);
 

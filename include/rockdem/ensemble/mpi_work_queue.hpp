@@ -123,7 +123,7 @@ void serve_remote(MPI_Comm comm, unsigned jobs, Task& task) {
       cv.wait(lock, [&] { return !finished.empty(); });
       batch.swap(finished);
     }
-    for (outcome& o : batch) {
+    for (const outcome& o : batch) {
       --open;
       send_request(comm, o);
       if (const std::int64_t i = receive_assignment(comm); i >= 0) start(i);
@@ -239,6 +239,8 @@ std::vector<std::string> run_mpi(MPI_Comm comm, std::size_t n,
       done(i, static_cast<const std::string&>(results[i]));
     } catch (const std::exception& e) {
       const std::lock_guard lock(m);
+      // A task may have failed meanwhile (cppcheck sees one thread only).
+      // cppcheck-suppress knownConditionTrueFalse
       if (!failed) failed = true, failure = e.what();
     }
   };

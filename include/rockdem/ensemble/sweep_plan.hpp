@@ -180,11 +180,14 @@ inline std::vector<std::pair<std::string, std::vector<io::json>>> grid_factors(
         fail(where, "'" + io::detail::printable(p) +
                         "' is not a factor NAME VALUES (e.g. 'seed 1-10' or 'control {axial, "
                         "radial}')");
-      f.emplace_back(name, values(rest, where + " (" + name + ")"));
+      std::string w = where;
+      ((w += " (") += name) += ")";
+      f.emplace_back(name, values(rest, w));
     }
   } else if (g.is_object()) {
     for (const auto& [k, v] : g.items()) {
-      const std::string w = where + "." + k;
+      std::string w = where;
+      (w += ".") += k;
       if (v.is_array()) {
         if (v.empty()) fail(w, "empty list");
         std::vector<io::json> vs(v.begin(), v.end());
@@ -356,7 +359,8 @@ inline std::vector<sweep_run> parse_sweep(std::string_view text, const std::stri
         for (char& c : v)
           if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-'))
             c = '_';
-        name += "_" + key + "-" + v;
+        ((name += "_") += key) += "-";
+        name += v;
       }
     if (name.size() > 96 || first_of.count(name)) {
       char hex[17];

@@ -60,7 +60,9 @@ std::vector<std::string> run_local(std::size_t n, const std::vector<std::size_t>
   std::size_t next = 0;               // into order
   std::vector<std::size_t> finished;  // indices whose `done` is still to be called
   std::exception_ptr failure;
-  unsigned running = 0;
+  const auto threads =
+      static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(n, 1)));
+  unsigned running = threads;
   const auto worker = [&] {
     std::unique_lock lock(m);
     while (!failure && next < order.size()) {
@@ -75,6 +77,8 @@ std::vector<std::string> run_local(std::size_t n, const std::vector<std::size_t>
       }
       lock.lock();
       if (e) {
+        // Another worker may have failed first (cppcheck sees one thread only).
+        // cppcheck-suppress knownConditionTrueFalse
         if (!failure) failure = e;
       } else {
         results[i] = std::move(r);
@@ -85,10 +89,7 @@ std::vector<std::string> run_local(std::size_t n, const std::vector<std::size_t>
     --running;
     cv.notify_all();
   };
-  const unsigned threads =
-      static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(n, 1)));
   std::vector<std::thread> pool;
-  running = threads;
   for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
   {
     std::unique_lock lock(m);

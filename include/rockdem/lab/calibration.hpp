@@ -875,6 +875,7 @@ macro_properties run_macro_tests_averaged(const macro_test_settings& s, const mi
                                           Map&& map = {}) {
   const std::vector<macro_test> tests = macro_tests(s, req, packings);
   std::vector<double> cost;
+  cost.reserve(tests.size());
   for (const macro_test& t : tests) cost.push_back(t.cost());
   const std::vector<macro_properties> results =
       map(tests.size(), cost, [&](std::size_t k) { return run_macro_test(s, m, tests[k]); });
