@@ -15,6 +15,7 @@
 // same iteration on the same results; calibration.json is the same, bit for bit, however the
 // simulations were spread.
 
+#include <rockdem/ensemble/launcher.hpp>
 #include <rockdem/ensemble/work_queue.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/json.hpp>
@@ -34,6 +35,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -349,18 +351,25 @@ int main(int argc, char** argv) {
   spread where;
 #if ROCKDEM_HAVE_MPI
   // Under a launcher (mpirun, srun): MPI, only the main thread calling it.
-  bool launched = false;
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    launched = launched || std::getenv(v) != nullptr;
-  if (launched) {
-    int provided = 0;
-    if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS ||
-        provided < MPI_THREAD_FUNNELED) {
-      std::fprintf(stderr, "calibrate: error: MPI_Init_thread (MPI_THREAD_FUNNELED) failed\n");
+  std::optional<ensemble::mpi_session> mpi;
+  if (ensemble::launched_by_mpi()) {
+    try {
+      mpi.emplace(argc, argv);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "calibrate: error: %s\n", e.what());
       return 1;
     }
     where.mpi = true;
-    MPI_Comm_rank(MPI_COMM_WORLD, &where.rank);
+    where.rank = mpi->rank;
+  }
+#else
+  if (const int n = ensemble::launched_processes(); ensemble::launched_by_mpi() && n > 1) {
+    std::fprintf(stderr,
+                 "calibrate: error: built without MPI, but runs as one of %d MPI processes (each "
+                 "would run the whole calibration): install Open MPI (libopenmpi-dev "
+                 "openmpi-bin) and build again, or use --jobs\n",
+                 n);
+    return 2;
   }
 #endif
   const auto body = [&] {
@@ -382,12 +391,7 @@ int main(int argc, char** argv) {
       code = 1;
     }
   }
-#if ROCKDEM_HAVE_MPI
-  if (where.mpi) {
-    // Bad input stops every rank the same way (each reads the same options); a failure during
-    // the run (a simulation that threw) reaches every rank through the work queue.
-    MPI_Finalize();
-  }
-#endif
+  // Bad input stops every rank the same way (each reads the same options); a failure during the
+  // run (a simulation that threw) reaches every rank through the work queue.
   return code;
 }

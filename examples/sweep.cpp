@@ -18,6 +18,7 @@
 // retries those that failed.
 
 #include <rockdem/ensemble/child_process.hpp>
+#include <rockdem/ensemble/launcher.hpp>
 #include <rockdem/ensemble/sweep_plan.hpp>
 #include <rockdem/ensemble/work_queue.hpp>
 #include <rockdem/io/atomic_file.hpp>
@@ -78,12 +79,6 @@ io::options make_options(parameters& p) {
 }
 
 // --- the environment: MPI or not -------------------------------------------------------------
-
-bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(v)) return true;
-  return false;
-}
 
 struct environment {
   int rank = 0, size = 1;
@@ -581,14 +576,11 @@ int main_body(parameters& p, environment& env, int argc, char** argv) {
                      });
   }
 #endif
-  if (launched_by_mpi()) {
-    const char* n = std::getenv("OMPI_COMM_WORLD_SIZE");
-    if (!n) n = std::getenv("PMI_SIZE");
-    if (n && std::string(n) != "1")
-      throw parameter_error("this sweep was built without MPI, but runs as one of " +
-                            std::string(n) +
-                            " MPI processes (each would run every run): install Open MPI "
-                            "(libopenmpi-dev openmpi-bin) and build again, or use --jobs");
+  if (const int n = ensemble::launched_processes(); ensemble::launched_by_mpi() && n > 1) {
+    throw parameter_error("this sweep was built without MPI, but runs as one of " +
+                          std::to_string(n) +
+                          " MPI processes (each would run every run): install Open MPI "
+                          "(libopenmpi-dev openmpi-bin) and build again, or use --jobs");
   }
   if (const int code = prepare(p, c, text, argc, argv); code >= 0) return code;
   return run_sweep(p, c,
@@ -606,31 +598,25 @@ int main(int argc, char** argv) {
   parameters p;
   environment env;
 #if ROCKDEM_HAVE_MPI
-  if (launched_by_mpi()) {
-    int provided = 0;
-    if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
-      std::fprintf(stderr, "sweep: error: MPI_Init_thread failed\n");
+  std::optional<ensemble::mpi_session> mpi;
+  if (ensemble::launched_by_mpi()) {
+    try {
+      mpi.emplace(argc, argv);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "sweep: error: %s\n", e.what());
       return 1;
     }
     env.mpi = true;
-    MPI_Comm_rank(MPI_COMM_WORLD, &env.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &env.size);
-    if (provided < MPI_THREAD_FUNNELED) {
-      if (env.root()) std::fprintf(stderr, "sweep: error: MPI without MPI_THREAD_FUNNELED\n");
-      MPI_Finalize();
-      return 1;
-    }
+    env.rank = mpi->rank;
+    env.size = mpi->size;
   }
 #endif
   const int code =
       rockdem::io::guarded_main("sweep", [&] { return main_body(p, env, argc, argv); });
+  // A rank that failed where the others cannot follow (an I/O error during the sweep) ends the
+  // job; the finished runs are on disk, and the sweep started again resumes.
 #if ROCKDEM_HAVE_MPI
-  if (env.mpi) {
-    // A rank that failed where the others cannot follow (an I/O error during the sweep) ends
-    // the job; the finished runs are on disk, and the sweep started again resumes.
-    if (code == 1) MPI_Abort(MPI_COMM_WORLD, 1);
-    MPI_Finalize();
-  }
+  if (mpi && code == 1) ensemble::mpi_session::abort(1);
 #endif
   return code;
 }

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <mutex>
@@ -170,6 +171,36 @@ inline std::vector<std::string> broadcast(MPI_Comm comm, int rank, std::vector<s
 }
 
 }  // namespace detail::mpi_queue
+
+/// @brief MPI for the lifetime of this object, with MPI_THREAD_FUNNELED (only the main thread
+/// calls MPI, as run_mpi needs): MPI_Init_thread on construction, MPI_Finalize on destruction.
+struct mpi_session {
+  int rank = 0, size = 1;
+
+  /// @throws std::runtime_error when MPI does not start or offers less than FUNNELED (MPI then
+  /// finalized again).
+  mpi_session(int& argc, char**& argv) {
+    int provided = 0;
+    if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+      throw std::runtime_error("MPI_Init_thread failed");
+    if (provided < MPI_THREAD_FUNNELED) {
+      MPI_Finalize();
+      throw std::runtime_error("MPI offers no MPI_THREAD_FUNNELED");
+    }
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  mpi_session(const mpi_session&) = delete;
+  mpi_session& operator=(const mpi_session&) = delete;
+  ~mpi_session() { MPI_Finalize(); }
+
+  /// @brief End every process of the job: for a failure on one rank that the others cannot
+  /// follow (they would wait for it forever).
+  [[noreturn]] static void abort(int code) {
+    MPI_Abort(MPI_COMM_WORLD, code);
+    std::abort();
+  }
+};
 
 /// @brief Run `task(i)` (returning std::string) for every i in 0..n-1 over the ranks of `comm`,
 /// `jobs` at a time on each rank. Collective: every rank calls it with the same n and jobs. On
