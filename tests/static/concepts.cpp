@@ -35,6 +35,22 @@ struct shape_no_dimension {
 static_assert(!shape::Shape<shape_no_inertia>);
 static_assert(!shape::Shape<shape_float_mass>);
 static_assert(!shape::Shape<shape_no_dimension>);
+// A shape of a dimension the engine does not step is a Shape, but model<> refuses it.
+struct shape_sphere {
+  static constexpr int dimension = 3;
+  static double mass(double rho, double r) {
+    return rho * 4.0 / 3.0 * 3.14159265358979 * r * r * r;
+  }
+  static double inertia(double m, double r) { return 0.4 * m * r * r; }
+};
+static_assert(shape::Shape<shape_sphere>);
+template <class S>
+concept model_takes = requires {
+  typename model<bond::timoshenko_beam, contact::hertz_line<>, damping::critical_viscous<>,
+                 integrate::leapfrog, observe::crack_log, S>;
+};
+static_assert(model_takes<shape::disk>);
+static_assert(!model_takes<shape_sphere>);
 
 // --- BondLaw ---------------------------------------------------------------------------------
 static_assert(bond::BondLaw<bond::timoshenko_beam>);

@@ -17,6 +17,10 @@
 
 namespace rockdem {
 
+/// @brief The dimensions the engine steps: 2 (disks). A shape's `dimension` is checked against it
+/// by model<>.
+constexpr bool supported_dimension(int d) { return d == 2; }
+
 /// @brief The policies of a scene. The defaults are the paper's model: Timoshenko three-spring
 /// bonds, 2D Hertz contacts with Coulomb friction, critical viscous damping, leapfrog, a crack
 /// log, disks. Whether the particles rotate follows from the laws: only if a bond or contact law
@@ -27,12 +31,15 @@ namespace rockdem {
 /// @tparam Damper damping::critical_viscous<>, damping::local_cundall or damping::none
 /// @tparam Integrator integrate::leapfrog
 /// @tparam Log observe::crack_log or observe::no_crack_log
-/// @tparam Shape shape::disk
+/// @tparam Shape shape::disk: a shape of dimension 2, the only one the engine steps (its
+/// positions, velocities and rotations are 2D); a shape of another dimension is refused here, at
+/// compile time, rather than run as a 2D scene with its masses.
 template <bond::BondLaw Bond = bond::timoshenko_beam,
           contact::ContactLaw Contact = contact::hertz_line<>,
           damping::Damper Damper = damping::critical_viscous<>,
           integrate::Integrator Integrator = integrate::leapfrog, class Log = observe::crack_log,
           shape::Shape Shape = shape::disk>
+  requires(supported_dimension(Shape::dimension))
 struct model {
   using bond_law = Bond;
   using contact_law = Contact;
