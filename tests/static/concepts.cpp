@@ -164,6 +164,23 @@ struct integrator_no_order {
 };
 static_assert(!integrate::Integrator<integrator_no_name>);
 static_assert(!integrate::Integrator<integrator_no_order>);
+// order and name alone are not an integrator: the step calls advance.
+struct integrator_no_advance {
+  static constexpr int order = 2;
+  static constexpr const char* name = "x";
+};
+static_assert(!integrate::Integrator<integrator_no_advance>);
+// The whole update alone is an integrator, without the threaded step's range refinement.
+struct integrator_whole_only : integrator_no_advance {
+  template <bool Rot, bool Implicit>
+  static integrate::update_report advance(particle_store<Rot>&, loads<Rot, Implicit>&, double,
+                                          double) {
+    return {};
+  }
+};
+static_assert(integrate::Integrator<integrator_whole_only>);
+static_assert(!integrate::RangeIntegrator<integrator_whole_only, true, false>);
+static_assert(integrate::LaneIntegrator<integrate::leapfrog, true, false>);
 
 // --- zero-cost layouts -----------------------------------------------------------------------
 using granular = model<bond::none, contact::hertz_line<contact::frictionless>, damping::none>;

@@ -58,6 +58,8 @@ struct damping_block {
 /// @brief Loads accumulated during one step (scratch, not part of the state).
 template <bool Rotational, bool Implicit>
 struct loads {
+  static constexpr bool rotational = Rotational;
+  static constexpr bool implicit = Implicit;
   std::vector<vec2> f;               ///< force, N/m
   std::vector<double> torque;        ///< N m/m (empty when not rotational)
   std::vector<damping_block> block;  ///< empty unless dashpots are implicit

@@ -14,14 +14,6 @@
 
 namespace rockdem::integrate {
 
-/// @brief What one velocity/position update saw: the largest displacement of a step relative to
-/// the particle's radius (the instability detector) and where it happened.
-struct update_report {
-  double max_relative_move = 0;
-  std::size_t worst = 0;
-  bool finite = true;
-};
-
 namespace detail {
 
 /// @brief The velocity increment of the implicit scheme (class comment) on numbers or lanes:
@@ -200,5 +192,6 @@ private:
 };
 
 static_assert(Integrator<leapfrog>);
+static_assert(LaneIntegrator<leapfrog, true, true> && LaneIntegrator<leapfrog, false, false>);
 
 }  // namespace rockdem::integrate

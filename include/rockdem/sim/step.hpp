@@ -964,17 +964,17 @@ void compute_loads(simulation<M>& sim) {
 
 namespace detail {
 
-template <class I, class P, class L>
-concept range_integrator = requires(P& p, L& l) {
-  {I::advance(p, l, 0.0, 0.0, std::size_t{}, std::size_t{})};
-};
+// Whether model M's integrator updates ranges (integrate::RangeIntegrator), on M's layout.
+template <class M>
+concept range_integrator =
+    integrate::RangeIntegrator<typename M::integrator, M::rotational, M::implicit_damping>;
 
 /// @brief A range integrator's update of [first, last), told whether it may run AVX2 copies of
 /// its loops where it has them (leapfrog: integrate/leapfrog_group.inl).
 template <class I, class P, class L>
 integrate::update_report advance_range(const settings& config, P& p, L& l, double dt, double alpha,
                                        std::size_t first, std::size_t last) {
-  if constexpr (requires { I::advance(p, l, dt, alpha, first, last, true); })
+  if constexpr (integrate::LaneIntegrator<I, P::rotational, L::implicit>)
     return I::advance(p, l, dt, alpha, first, last, use_avx2_lanes(config));
   else
     return I::advance(p, l, dt, alpha, first, last);
@@ -988,7 +988,7 @@ integrate::update_report advance_all(simulation<M>& sim) {
   auto& l = sim.work.load;
   using I = typename M::integrator;
   const double alpha = sim.law.damper.local_factor();
-  if constexpr (range_integrator<I, decltype(p), decltype(l)>) {
+  if constexpr (range_integrator<M>) {
     parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
     std::array<integrate::update_report, parallel::max_blocks> part{};
     [[maybe_unused]] std::array<double, parallel::max_blocks> drift{};
@@ -1076,8 +1076,7 @@ bool one_pass_step(simulation<M>& sim, integrate::update_report& report) {
   auto& st = sim.st;
   auto& w = sim.work;
   auto& p = st.particles;
-  if constexpr (!range_integrator<I, decltype(p), decltype(w.load)> ||
-                !(M::has_bonds || M::has_contacts)) {
+  if constexpr (!range_integrator<M> || !(M::has_bonds || M::has_contacts)) {
     return false;
   } else {
     const unsigned T = sim.config.threads;
