@@ -7,7 +7,7 @@
 # study, docs/accuracy-cost.md; it needs Boost's headers for the Odeint adapter) and lean_loop
 # (the paper's bond work as a plain hand-written loop, scripts/bench_vs_lean.sh's yardstick; it
 # includes no rockdem header and takes only the benchmarks' flags).
-set(ROCKDEM_PLAIN_BENCHMARKS peer_work accuracy_cost lean_loop)
+set(ROCKDEM_PLAIN_BENCHMARKS peer_work accuracy_cost lean_loop fall_study coordination_study)
 add_executable(benchmark.lean_loop ${CMAKE_CURRENT_SOURCE_DIR}/lean_loop.cpp)
 set_target_properties(benchmark.lean_loop PROPERTIES OUTPUT_NAME lean_loop)
 target_compile_features(benchmark.lean_loop PRIVATE cxx_std_20)
@@ -17,6 +17,15 @@ set_target_properties(benchmark.peer_work PROPERTIES OUTPUT_NAME peer_work)
 target_compile_definitions(benchmark.peer_work
   PRIVATE ROCKDEM_PEERS_COMMON="${CMAKE_CURRENT_SOURCE_DIR}/data/peers")
 target_link_libraries(benchmark.peer_work PRIVATE rockdem::io rockdem_warnings)
+# fall_study: the specimen's own collapse after the peak with the platen held still
+# (docs/accuracy-cost.md, "Following the post-peak fall"; scripts/fall_study.sh).
+add_executable(benchmark.fall_study ${CMAKE_CURRENT_SOURCE_DIR}/fall_study.cpp)
+set_target_properties(benchmark.fall_study PROPERTIES OUTPUT_NAME fall_study)
+target_link_libraries(benchmark.fall_study PRIVATE rockdem::io rockdem_warnings)
+# coordination_study: E / E_p and nu against the packing's coordination (docs/packing-study.md).
+add_executable(benchmark.coordination_study ${CMAKE_CURRENT_SOURCE_DIR}/coordination_study.cpp)
+set_target_properties(benchmark.coordination_study PROPERTIES OUTPUT_NAME coordination_study)
+target_link_libraries(benchmark.coordination_study PRIVATE rockdem::io rockdem_warnings)
 find_package(Boost 1.70 QUIET)
 if(Boost_FOUND)
   add_executable(benchmark.accuracy_cost ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_cost.cpp)

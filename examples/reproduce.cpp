@@ -844,7 +844,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
        "how they are arranged, which the paper's packing (section 4.1, Fig 8) sets differently "
        "from rockdem's constructive packing (mean coordination "
     << f(a.stats.mean_coordination, 2) << ", porosity " << f(a.stats.porosity, 3)
-    << "; the paper does not report its own).";
+    << "; the paper does not report its own). The coordination accounts for E but not for nu "
+       "([packing-study.md](packing-study.md)): with a quarter of the bonds removed at random "
+       "(coordination 3.5) Table 2 gives the paper's E and UCS within 3%, but nu 0.395.";
   if (r.paper_size > 0) {
     const double e_ratio = r.paper_size_t2.E() / r.t2_axial.E();
     const bool size_matters = std::abs(e_ratio - 1) > 0.1;

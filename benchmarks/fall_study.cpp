@@ -1,0 +1,193 @@
+// fall_study: how fast the specimen collapses by itself after the peak, with nothing driving it
+// (docs/accuracy-cost.md, "Following the post-peak fall"; scripts/fall_study.sh runs it).
+//
+// The paper's compression test (lab::run_paper_ucs, Table 2 parameters from the flags) is loaded
+// under axial strain control at --platen_velocity to 50% of the peak; then the same test is run
+// again, step for step the same, up to the first recorded point after the peak with the stress
+// below --hold_fraction x the peak (so that a crack burst before the peak that drops the stress
+// as much is passed by), and from there the top platen is held still (zero speed) and the
+// specimen is stepped until the stress is below --end_fraction x the peak, or --max_hold_steps
+// steps have gone by. The curve is recorded every --record_every steps (the axial control's
+// interval too).
+//
+// stdout: one line of `key=value` pairs: the packing, the time step, four P-wave transits of the
+// specimen height, the peak, the step and stress at the hold, and the steps from the last point
+// above 95% of the peak to the first below 90%, 75%, 60% and 50% (-1: not reached), the fall's
+// recorded points between 95% and 50% and its largest drop and rise (measure::describe_fall).
+// `--curve FILE` writes the recorded curve of the second pass (step, time_s, axial_strain,
+// radial_strain, axial_stress_MPa, platen_velocity_m_s).
+
+#include <rockdem/io/atomic_file.hpp>
+#include <rockdem/io/options.hpp>
+#include <rockdem/io/program.hpp>
+#include <rockdem/lab/paper_ucs.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace rockdem;
+
+struct parameters {
+  lab::paper_parameters model;
+  std::string mode = "hold";
+  lab::loading_options loading;   // --mode control: the run; hold: platen_velocity, record_every
+  double platen_velocity = 0.05;  // m/s, axial control up to the hold
+  double hold_fraction = 0.975;   // hold once the stress is below this x peak after the peak
+  double end_fraction = 0.48;     // stop holding once the stress is below this x peak
+  std::int64_t record_every = 50;
+  std::int64_t max_hold_steps = 400'000;
+  std::string curve;  // empty: not written
+};
+
+io::options make_options(parameters& p) {
+  io::options o("fall_study",
+                "The specimen's own collapse after the peak: axial strain control up to a stress "
+                "below --hold_fraction x the peak on the way down (found by a first run to 50% of "
+                "the peak), then the top platen held still until the stress is below "
+                "--end_fraction x the peak. --mode control: one run of the radial control "
+                "(rollback) and its fall as measure::classify reads it.");
+  p.model.add_to(o);
+  o.real("platen_velocity", p.platen_velocity, 0, 100, "axial control platen speed, m/s", true)
+      .real("hold_fraction", p.hold_fraction, 0, 1,
+            "hold the platen once the stress is below this x peak after the peak", true)
+      .real("end_fraction", p.end_fraction, 0, 1, "stop once the stress is below this x peak", true)
+      .integer("record_every", p.record_every, 1, 100'000,
+               "steps between curve points (and between the axial control's calls)")
+      .integer("max_hold_steps", p.max_hold_steps, 1, 1'000'000'000,
+               "most steps with the platen held")
+      .text("curve", p.curve, "write the recorded curve to this CSV file (optional)")
+      .choice("mode", p.mode, {"hold", "control"},
+              "hold: the platen held still after the peak; control: one paper_ucs run with "
+              "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it");
+  o.real("loading_radial_strain_rate", p.loading.radial_strain_rate, 0, 1e3,
+         "--mode control: target radial strain rate, 1/s", true)
+      .integer("loading_interval", p.loading.interval, 0, 100'000'000,
+               "--mode control: steps between rate revisions (0: paper_ucs's rule)")
+      .real("loading_tolerance", p.loading.tolerance, 0, 1, "--mode control: tolerance", true)
+      .real("loading_max_velocity", p.loading.max_velocity, 0, 1000,
+            "--mode control: platen speed limit, m/s", true)
+      .real("loading_max_advance_velocity", p.loading.max_advance_velocity, 0, 1000,
+            "--mode control: advance limit, m/s (0: paper_ucs's rule)")
+      .integer("loading_record_every", p.loading.record_every, 1, 100'000'000,
+               "--mode control: steps between curve points");
+  return o;
+}
+
+/// The steps from point `from` to the first point after it with the stress below `x` x `peak`;
+/// -1 when none was recorded.
+long long steps_below(const std::vector<measure::curve_point>& c, std::size_t from, double peak,
+                      double x) {
+  for (std::size_t i = from; i < c.size(); ++i)
+    if (c[i].axial_stress < x * peak) return static_cast<long long>(c[i].step - c[from].step);
+  return -1;
+}
+
+/// --mode control: one run of the radial control (the rollback) and its fall.
+int run_control(const parameters& p) {
+  const auto out = lab::run_paper_ucs(p.model, p.loading, false, [](const auto&, const auto&) {});
+  const auto& r = out.test.rig;
+  const lab::ucs_results res = lab::analyse(r.curve, 0, r.interval_log);
+  const auto& f = res.fall;
+  std::printf(
+      "seed=%lld ucs_MPa=%.3f stop=%s control_failure=%d behaviour=%s fall_points=%zu "
+      "fall_intervals=%zu fall_intervals_out_of_tolerance=%zu fall_max_drop_pct=%.2f "
+      "fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
+      static_cast<long long>(p.model.seed), res.ucs / 1e6,
+      out.control_failure.empty() ? lab::to_string(out.why) : "control_failure",
+      out.control_failure.empty() ? 0 : 1, measure::to_string(res.behaviour), f.points, f.intervals,
+      f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat);
+  return 0;
+}
+
+int run(const parameters& p) {
+  if (p.mode == "control") return run_control(p);
+  if (!(p.end_fraction < p.hold_fraction))
+    throw parameter_error("end_fraction must be below hold_fraction");
+  // Pass 1: the axial run to 50% of the peak, for the peak and the step where the stress first
+  // falls below hold_fraction x the peak after it (a crack burst before the peak that drops the
+  // stress by as much is not the peak).
+  lab::loading_options l;
+  l.control = "axial";
+  l.platen_velocity = p.platen_velocity;
+  l.interval = p.record_every;
+  l.record_every = p.record_every;
+  const auto first = lab::run_paper_ucs(p.model, l, false, [](const auto&, const auto&) {});
+  const auto& c1 = first.test.rig.curve;
+  const std::size_t ip = measure::peak_index(c1);
+  const double peak = c1[ip].axial_stress;
+  std::size_t ih = ip + 1;
+  while (ih < c1.size() && !(c1[ih].axial_stress < p.hold_fraction * peak)) ++ih;
+  if (ih == c1.size()) throw std::runtime_error("the axial run never fell below hold_fraction");
+  // Pass 2: the same test (bit for bit the same steps) up to that step, then the platen held.
+  const lab::specimen_options so = p.model.make_specimen();
+  lab::packed_specimen pk = lab::pack_rectangle(so);
+  auto t = lab::make_compression_test<paper_model>(
+      pk.packing, so.width, so.height, p.model.make_laws(), p.model.make_settings(),
+      p.model.make_platen(), static_cast<std::uint64_t>(p.record_every), false);
+  auto& sim = t.sim;
+  auto& rig = t.rig;
+  control::axial_strain axial;
+  axial.velocity = p.platen_velocity;
+  axial.interval = static_cast<std::uint64_t>(p.record_every);
+  axial.start(sim, rig);
+  while (sim.st.step < c1[ih].step) axial.advance(sim, rig);
+  const measure::curve_point held = rig.curve.back();
+  if (held.step != c1[ih].step || held.axial_stress != c1[ih].axial_stress)
+    throw std::runtime_error("the second pass does not repeat the first");
+  rig.set_platen_velocity(sim, 0.0);
+  const auto n = static_cast<std::uint64_t>(p.record_every);
+  std::uint64_t hold_steps = 0;
+  while (rig.curve.back().axial_stress >= p.end_fraction * peak &&
+         hold_steps < static_cast<std::uint64_t>(p.max_hold_steps)) {
+    rig.advance(sim, n);
+    hold_steps += n;
+  }
+  const bool collapsed = rig.curve.back().axial_stress < p.end_fraction * peak;
+  const measure::post_peak_fall f = measure::describe_fall(rig.curve);
+  const auto& c = rig.curve;
+  const std::size_t from = f.first - 1;  // the last point above 95% of the peak
+  const double dt = sim.dt;
+  const double transits = lab::four_transits(p.model, p.model.height_mm * 1e-3);
+  std::printf(
+      "particles=%zu bonds=%zu seed=%lld damping_ratio=%g dt_s=%.6e four_transits_us=%.3f "
+      "peak_MPa=%.3f peak_step=%llu hold_step=%llu hold_stress_pct=%.2f collapsed=%d "
+      "hold_steps_run=%llu end_stress_pct=%.2f to_90_steps=%lld to_75_steps=%lld "
+      "to_60_steps=%lld to_50_steps=%lld fall_points=%zu fall_max_drop_pct=%.2f "
+      "fall_max_rise_pct=%.2f\n",
+      sim.st.particles.size(), pk.packing.bonds.size(), static_cast<long long>(p.model.seed),
+      p.model.damping_ratio, dt, transits * 1e6, peak / 1e6,
+      static_cast<unsigned long long>(c1[ip].step), static_cast<unsigned long long>(held.step),
+      100 * held.axial_stress / peak, collapsed ? 1 : 0,
+      static_cast<unsigned long long>(hold_steps), 100 * c.back().axial_stress / peak,
+      steps_below(c, from, peak, 0.9), steps_below(c, from, peak, 0.75),
+      steps_below(c, from, peak, 0.6), steps_below(c, from, peak, 0.5), f.points, 100 * f.max_drop,
+      100 * f.max_rise);
+  if (!p.curve.empty()) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "step,time_s,axial_strain,radial_strain,axial_stress_MPa,platen_velocity_m_s\n";
+    for (const auto& q : c)
+      s << q.step << ',' << q.time << ',' << q.axial_strain << ',' << q.radial_strain << ','
+        << q.axial_stress / 1e6 << ',' << q.platen_velocity << '\n';
+    io::write_file_atomically(p.curve, s.str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return io::guarded_main("fall_study", [&] {
+    parameters p;
+    if (!make_options(p).parse(argc, argv, std::cout)) return 0;
+    return run(p);
+  });
+}

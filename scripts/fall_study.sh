@@ -1,0 +1,174 @@
+#!/usr/bin/env bash
+# The post-peak fall study of docs/accuracy-cost.md ("Following the post-peak fall"): what the
+# damping ratio, the loading rate, the rollback's interval, speed limits and tolerance do to the
+# fall from 95% to 50% of the peak under the radial strain control (paper_ucs runs through the
+# sweep program, benchmarks/data/fall_study/radial.json), and how fast the specimen collapses by
+# itself with the platen held still after the peak (benchmarks/fall_study.cpp), against the
+# damping ratio. Prints the tables. About 20 minutes on 2 cores.
+#
+#   bash scripts/fall_study.sh [OUT]   (OUT: default out/fall_study)
+#
+# A second run with the same OUT skips the sweep's finished runs and the held-platen runs whose
+# output is there.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out/fall_study}
+jobs=${JOBS:-2}
+build=${BUILD:-build}
+
+[ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" --target paper_ucs sweep benchmark.fall_study -j"$jobs"
+
+mkdir -p "$out/hold"
+# Exit status 3: some runs failed (a rollback that gives up is one of the results); go on.
+rc=0
+"$build/examples/sweep" --file benchmarks/data/fall_study/radial.json --jobs "$jobs" \
+  --out "$out/radial" --retry_failed 0 || rc=$?
+[ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || exit "$rc"
+
+# Held platen: seed, damping ratio.
+holds="1 0.25
+1 0.5
+1 1
+1 2
+1 4
+2 0.25
+2 0.5
+2 1
+2 2
+2 4"
+echo "$holds" | while read -r seed d; do
+  f="$out/hold/seed-${seed}_damping-${d}"
+  [ -s "$f.txt" ] && continue
+  echo "$build/benchmarks/fall_study --seed $seed --damping_ratio $d --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
+done | xargs -P "$jobs" -I{} sh -c '{}'
+
+# The rollback's accepted intervals out of tolerance within the fall (paper_ucs does not report
+# them): the runs with the lowered platen speed limit, again through lab::run_paper_ucs.
+controls="1 1
+2 1
+1 0.5
+2 0.5
+1 0.3
+2 0.3"
+echo "$controls" | while read -r seed v; do
+  f="$out/hold/control_seed-${seed}_max_velocity-${v}"
+  [ -s "$f.out" ] && continue
+  echo "$build/benchmarks/fall_study --mode control --seed $seed --loading_max_velocity $v --loading_record_every 50 > $f.tmp && mv $f.tmp $f.out"
+done | xargs -P "$jobs" -I{} sh -c '{}'
+
+python3 - "$out" <<'EOF'
+import csv, json, os, sys
+out = sys.argv[1]
+
+def fall_of(curve):
+    """Steps and time from the last point above 95% of the peak to the first below 50%."""
+    s = [float(r["axial_stress_MPa"]) for r in curve]
+    step = [int(r["step"]) for r in curve]
+    t = [float(r["time_s"]) for r in curve]
+    ip = max(range(len(s)), key=lambda i: s[i])
+    peak = s[ip]
+    first = next((i for i in range(ip + 1, len(s)) if s[i] < 0.95 * peak), None)
+    if first is None:
+        return None
+    end = next((i for i in range(first, len(s)) if s[i] < 0.5 * peak), None)
+    if end is None:
+        return None
+    # The last collapse: from the last point above 75% of the peak before the end.
+    last75 = max(i for i in range(first - 1, end) if s[i] >= 0.75 * peak)
+    return step[end] - step[first - 1], (t[end] - t[first - 1]) * 1e6, step[end] - step[last75]
+
+rows = list(csv.DictReader(open(os.path.join(out, "radial", "summary.csv"))))
+defaults = {"damping_ratio": "1", "radial_strain_rate": "0.1", "interval": "0 (1000)",
+            "max_velocity": "10", "max_advance_velocity": "0 (0.24)", "tolerance": "0.05"}
+keys = list(defaults) + ["record_every"]
+
+def setting(r):
+    changed = [f"{k} {r[k]}" for k in keys if r.get(k)]
+    return ", ".join(changed) if changed else "defaults"
+
+table = []
+for r in rows:
+    name = r["name"]
+    where = "runs" if r["status"] == "ok" else "failed"
+    path = os.path.join(out, "radial", where, name)
+    if not os.path.exists(os.path.join(path, "summary.json")):
+        table.append((r, name, None))
+        continue
+    # A run whose control gave up still writes its curve and summary (into failed/).
+    r = dict(r, **{k: v for k, v in json.load(open(os.path.join(path, "summary.json"))).items()
+                   if not isinstance(v, dict)})
+    curve = list(csv.DictReader(open(os.path.join(path, "curve.csv"))))
+    table.append((r, name, fall_of(curve)))
+
+def g(r, k, fmt="{}"):
+    v = r.get(k, "")
+    try:
+        return fmt.format(float(v))
+    except ValueError:
+        return v
+
+print("\n## Radial strain control (rollback), 2,001 disks: the fall from 95% to 50% of the peak\n")
+print("| seed | setting | UCS (MPa) | dt (ns) | interval (steps) | fall (steps) | fall (us) "
+      "| last 75-50% (steps) | points | intervals | max drop (% peak) | max rise (% peak) | verdict "
+      "| steps |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+for r, name, f in table:
+    if "ucs_MPa" not in r:
+        print(f"| {r.get('seed','')} | {setting(r)} | failed: {r.get('message','')} |")
+        continue
+    verdict = r["behaviour"]
+    if r.get("stop_reason") == "control_failure":
+        verdict = f"control failure at step {r['steps']} (peak at {r['peak_step']})"
+    fs, ft, f75 = f if f else ("-", "-", "-")
+    ft = ft if isinstance(ft, str) else f"{ft:.0f}"
+    print(f"| {r.get('seed','')} | {setting(r)} | {g(r,'ucs_MPa','{:.1f}')} "
+          f"| {float(r['time_step_s'])*1e9:.1f} "
+          f"| {r['interval_steps']} | {fs} | {ft} | {f75} | {r['fall_points']} "
+          f"| {r['fall_control_intervals']} "
+          f"| {100*float(r['fall_max_drop']):.1f} | {100*float(r['fall_max_rise']):.1f} "
+          f"| {verdict} | {r['steps']} |")
+
+print("\n## Platen held still after the peak (axial control at 0.05 m/s to the first point "
+      "below 97.5% of the peak after it, then zero platen speed), recorded every 50 steps\n")
+print("| seed | damping ratio | disks | dt (ns) | peak (MPa) | held at (% peak) "
+      "| steps from the last point above 95% to 90% | 75% | 60% | 50% | 50% (us) "
+      "| points 95-50% | max drop (% peak) | max rise (% peak) | end (% peak, steps held) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+holds = []
+for fn in sorted(os.listdir(os.path.join(out, "hold"))):
+    if not fn.endswith(".txt"):
+        continue
+    kv = dict(p.split("=", 1) for p in open(os.path.join(out, "hold", fn)).read().split())
+    holds.append(kv)
+holds.sort(key=lambda kv: (int(kv["seed"]), float(kv["damping_ratio"])))
+def reached(v):
+    return "not reached" if v == "-1" else v
+for kv in holds:
+    dt = float(kv["dt_s"])
+    t50 = "-" if kv["to_50_steps"] == "-1" else f"{int(kv['to_50_steps']) * dt * 1e6:.0f}"
+    print(f"| {kv['seed']} | {kv['damping_ratio']} | {kv['particles']} | {dt*1e9:.1f} "
+          f"| {float(kv['peak_MPa']):.1f} | {kv['hold_stress_pct']} "
+          f"| {reached(kv['to_90_steps'])} | {reached(kv['to_75_steps'])} "
+          f"| {reached(kv['to_60_steps'])} | {reached(kv['to_50_steps'])} | {t50} "
+          f"| {kv['fall_points']} | {kv['fall_max_drop_pct']} | {kv['fall_max_rise_pct']} "
+          f"| {kv['end_stress_pct']}, {kv['hold_steps_run']} |")
+print(f"\nFour P-wave transits of the specimen height: {float(holds[0]['four_transits_us']):.1f} us")
+
+print("\n## Radial control with the platen speed limit lowered, recorded every 50 steps: the "
+      "fall's accepted intervals and those accepted out of tolerance\n")
+print("| seed | max_velocity (m/s) | UCS (MPa) | points | intervals | out of tolerance "
+      "| max drop (% peak) | max rise (% peak) | verdict |")
+print("|---|---|---|---|---|---|---|---|---|")
+ctl = []
+for fn in sorted(os.listdir(os.path.join(out, "hold"))):
+    if fn.endswith(".out"):
+        kv = dict(p.split("=", 1) for p in open(os.path.join(out, "hold", fn)).read().split())
+        kv["v"] = fn.split("max_velocity-")[1][:-4]
+        ctl.append(kv)
+ctl.sort(key=lambda kv: (-float(kv["v"]), int(kv["seed"])))
+for kv in ctl:
+    print(f"| {kv['seed']} | {kv['v']} | {float(kv['ucs_MPa']):.1f} | {kv['fall_points']} "
+          f"| {kv['fall_intervals']} | {kv['fall_intervals_out_of_tolerance']} "
+          f"| {kv['fall_max_drop_pct']} | {kv['fall_max_rise_pct']} | {kv['behaviour']} |")
+EOF
