@@ -143,9 +143,8 @@ TEST_CASE("bad sweep files are refused with the member at fault") {
             .find("f.json.runs[0].cost: must be a number in (0, inf)") != std::string::npos);
   CHECK(refusal(R"({"program": "paper_ucs", "runs": [{"seed": 1}, {"seed": 2}, {"seed": 1}]})")
             .find("runs 1 and 3 are the same") != std::string::npos);
-  CHECK(
-      refusal(R"({"program": "paper_ucs", "grid": "seed 1-200000"})").find("more than 100000") !=
-      std::string::npos);
+  CHECK(refusal(R"({"program": "paper_ucs", "grid": "seed 1-200000"})").find("more than 100000") !=
+        std::string::npos);
   CHECK(refusal(R"({"program": "paper_ucs", "grid": "seed 1-1000 x control 1-101"})")
             .find("more than 100000 runs") != std::string::npos);
 }

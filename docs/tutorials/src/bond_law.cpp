@@ -31,8 +31,7 @@ void run_and_print(const char* name, lab::compression_test<M>& test) {
   const lab::ucs_results r = lab::analyse(test.rig.curve);
   std::printf("%-10s UCS %6.1f MPa  E %6.2f GPa  nu %5.3f  %s  cracks %zu tensile, %zu shear\n",
               name, r.ucs / 1e6, r.elastic ? r.elastic->youngs_modulus / 1e9 : 0.0,
-              r.elastic ? r.elastic->poissons_ratio : 0.0,
-              measure::to_string(r.behaviour),
+              r.elastic ? r.elastic->poissons_ratio : 0.0, measure::to_string(r.behaviour),
               test.sim.st.log.tensile, test.sim.st.log.shear);
 }
 

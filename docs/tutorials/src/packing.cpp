@@ -71,8 +71,7 @@ int main() {
   const lab::ucs_results r = lab::analyse(test.rig.curve);
   const specimen::packing_stats s = specimen::stats(own);
   std::printf("lattice: %zu disks, %zu bonds, coordination %.2f: UCS %.1f MPa, %s\n", s.particles,
-              s.bonds, s.mean_coordination, r.ucs / 1e6,
-              measure::to_string(r.behaviour));
+              s.bonds, s.mean_coordination, r.ucs / 1e6, measure::to_string(r.behaviour));
   // [load]
   return 0;
 }
