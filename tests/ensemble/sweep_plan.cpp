@@ -115,6 +115,8 @@ TEST_CASE("bad sweep files are refused with the member at fault") {
   CHECK(refusal("{\"program\": \"paper_ucs\", \"grid\": ").find("f.json: not valid JSON") == 0);
   CHECK(refusal("[1, 2]") == "f.json: a sweep file holds one JSON object");
   CHECK(refusal(R"({"program": "paper_ucs"})").find("names no runs") != std::string::npos);
+  CHECK(refusal(R"({"program": "paper_ucs", "runs": []})").find("names no runs") !=
+        std::string::npos);
   CHECK(
       refusal(R"({"program": "paper_ucs", "grids": "seed 1-2"})").find("unknown member 'grids'") !=
       std::string::npos);

@@ -335,6 +335,8 @@ inline std::vector<sweep_run> parse_sweep(std::string_view text, const std::stri
     }
   }
 
+  if (runs.empty()) d::fail(source, "names no runs (an empty 'runs' list and no 'grid')");
+
   // Names: the program and the options whose values differ between runs.
   std::vector<std::string> keys, varied;
   for (const sweep_run& r : runs)
