@@ -5,7 +5,7 @@
 //      and doubles bit for bit);
 //   1  options::apply_config: a config file for a table of every kind of parameter;
 //   2  options::parse: a command line, arguments separated by NUL bytes (--config excluded: it
-//      would read files of this machine).
+//      would read files of this machine); with --check the parameters read must be in range too.
 // Bad input may only be refused with a parameter_error whose message is one line (no control
 // character) and names the source; an accepted config or command line must leave every
 // parameter inside its range. Anything else (another exception, a crash, a sanitizer report, a
@@ -129,7 +129,9 @@ void command_line(std::string_view text) {
   std::ostringstream help;
   try {
     if (!t.o.parse(static_cast<int>(argv.size()), argv.data(), help)) {
-      if (help.str().empty()) fail("--help printed nothing");
+      // --check: everything read and checked, nothing printed; --help: the usage.
+      if (!t.o.check_only() && help.str().empty()) fail("--help printed nothing");
+      if (t.o.check_only() && help.str().empty()) t.check();
       return;
     }
   } catch (const rockdem::parameter_error& e) {
