@@ -233,8 +233,12 @@ int run(parameters& p, io::options& opts, spread& where) {
   // Rank 0 writes; the others compute beside it.
   const fs::path out = where.root() ? io::make_output_directory(p.out) : fs::path(p.out);
   const lab::micro_parameters start = lab::micro_of(p.tests.model);
+  // Each trial's results packing by packing (the calibration sees their means), for its seed
+  // spread in calibration.json and so that the calibrated model's own packings are not run again.
+  std::vector<std::vector<lab::packing_result>> trial_packings;
   const auto runner = [&](const lab::micro_parameters& m, const lab::measurement_request& req) {
-    return lab::run_macro_tests_averaged(p.tests, m, req, p.calibration_seeds, where);
+    return lab::run_macro_tests_averaged(p.tests, m, req, p.calibration_seeds, where,
+                                         &trial_packings.emplace_back());
   };
   const auto say = [&](const std::string& line) {
     if (where.root()) std::fprintf(stderr, "%s\n", line.c_str());
@@ -258,17 +262,24 @@ int run(parameters& p, io::options& opts, spread& where) {
         r.message);
   const std::size_t calibration_simulations = where.simulations;
 
-  // The calibrated model on several packings; the first is the best trial's when the calibration
-  // ran on one packing.
+  // The calibrated model on several packings. Those the calibration ran on are the best trial's:
+  // only the tests its targets did not need run again.
   const auto seeds_t0 = std::chrono::steady_clock::now();
+  const std::vector<lab::packing_result> best_packings =
+      r.best < trial_packings.size() ? trial_packings[r.best] : std::vector<lab::packing_result>{};
+  const auto known = [&](std::int64_t seed) {
+    for (const lab::packing_result& q : best_packings)
+      if (q.seed == seed) return q.properties;
+    return lab::macro_properties{};
+  };
   std::vector<std::int64_t> seeds;
   std::vector<lab::macro_test> tests;
   for (std::int64_t k = 0; k < p.seeds; ++k) {
     seeds.push_back(p.tests.model.seed + k);
-    // The best trial's packing: only the tests its targets did not need.
-    lab::measurement_request req;
-    if (k == 0 && p.calibration_seeds == 1)
-      req = {!std::isfinite(r.achieved.ucs), !std::isfinite(r.achieved.tensile_strength)};
+    const lab::macro_properties have = known(seeds.back());
+    const lab::measurement_request req = {!std::isfinite(have.ucs),
+                                          !std::isfinite(have.tensile_strength)};
+    if (!req.compression && !req.tension) continue;
     for (const lab::macro_test& t : lab::macro_tests(p.tests, req, 1))
       tests.push_back({t.seed + k, t.tension});
   }
@@ -279,8 +290,7 @@ int run(parameters& p, io::options& opts, spread& where) {
   });
   std::vector<lab::macro_properties> runs;
   for (std::size_t q = 0; q < seeds.size(); ++q) {
-    lab::macro_properties m =
-        q == 0 && p.calibration_seeds == 1 ? r.achieved : lab::macro_properties{};
+    lab::macro_properties m = known(seeds[q]);
     std::vector<lab::macro_test> mine;
     std::vector<lab::macro_properties> theirs;
     for (std::size_t k = 0; k < tests.size(); ++k)
@@ -304,6 +314,22 @@ int run(parameters& p, io::options& opts, spread& where) {
 
   io::json j = io::json::object();
   lab::add_json_members(j, r, p.targets);
+  // Each trial's packings and their spread (sample standard deviation) about the trial's means.
+  if (trial_packings.size() == r.trials.size())
+    for (std::size_t k = 0; k < r.trials.size(); ++k) {
+      io::json packings = io::json::array();
+      std::vector<lab::macro_properties> runs_k;
+      for (const lab::packing_result& q : trial_packings[k]) {
+        io::json e = io::json::object();
+        e["seed"] = q.seed;
+        e["results"] = lab::to_json(q.properties);
+        packings.push_back(std::move(e));
+        runs_k.push_back(q.properties);
+      }
+      io::json& tr = j["trials"][k];
+      tr["packings"] = std::move(packings);
+      tr["deviation"] = lab::to_json(lab::statistics(runs_k).deviation);
+    }
   j["start"] = lab::to_json(start);
   io::json fixed = io::json::array();
   for (const std::string& k : split(p.fix))

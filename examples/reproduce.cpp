@@ -9,6 +9,7 @@
 // the raw data (curves, cracks, local strains, summary.json) into --out DIR.
 
 #include <rockdem/control/axial_strain.hpp>
+#include <rockdem/ensemble/work_queue.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/csv.hpp>
 #include <rockdem/io/json.hpp>
@@ -63,11 +64,20 @@ const std::array<paper_case, 4> paper_table4 = {
 
 // ---- options ------------------------------------------------------------------------------------
 
+// The paper's size is the default: 9,457 disks (section 4.1).
+lab::paper_parameters paper_sized() {
+  lab::paper_parameters m;
+  m.particles = 9457;
+  return m;
+}
+
 struct parameters {
-  lab::paper_parameters model;  // specimen, seed; Table 2 (Case 1) = the calibration's start
+  lab::paper_parameters model = paper_sized();  // specimen, seed; Table 2 = the calibration's start
   std::string out = "out/reproduce";
   std::string docs = "";  // empty: --out
   std::int64_t max_trials = 20;
+  std::int64_t calibration_seeds = 5;  // packings whose mean every calibration fits
+  std::int64_t jobs = 2;               // simulations at a time
   std::int64_t seeds = 5;
   std::string table4 = "10,5,2,1";
   std::int64_t paper_size = 9457;
@@ -83,13 +93,23 @@ io::options make_options(parameters& p) {
       .text("docs", p.docs, "directory for reproduction.md and img/repro-*.svg (default: --out)");
   p.model.add_to(o);
   o.integer("max_trials", p.max_trials, 1, 1000, "calibration trials at most, per calibration")
-      .integer("seeds", p.seeds, 1, 1000, "packings (seed, seed+1, ...) for the spread")
+      .integer("calibration_seeds", p.calibration_seeds, 1, 1000,
+               "packings (seed, seed+1, ...) whose mean properties every calibration fits, and "
+               "on which Table 4's tensile strengths are measured (1: one packing, the paper's "
+               "way)")
+      .integer("seeds", p.seeds, 1, 1000,
+               "packings (seed, seed+1, ...) for the spread of the calibrated model (those the "
+               "calibration ran on are not run again)")
       .text("table4", p.table4,
             "strength ratios of Table 4 to recalibrate, comma-separated from 10,5,2,1 (or none)")
       .integer("paper_size", p.paper_size, 0, 5'000'000,
                "particle count of the paper-size check (0: skip it; the paper: 9457)")
       .real("band_width", p.band_width, 0, 1,
-            "width of the shear-band window of the localisation measure, x specimen width", true);
+            "width of the shear-band window of the localisation measure, x specimen width", true)
+      .integer("jobs", p.jobs, 1, 1024,
+               "simulations of a calibration trial at a time (threads); the results do not "
+               "depend on it")
+      .run_setting();
   return o;
 }
 
@@ -376,7 +396,9 @@ struct case_result {  // one recalibrated case of Table 4
   const paper_case* paper = nullptr;
   lab::calibration_result cal;
   ucs_run axial, radial;
-  double tensile = NAN;
+  double tensile = NAN;              // mean Brazilian strength over the calibration's packings
+  std::vector<double> tensile_runs;  // one per packing, seed order
+  std::vector<lab::packing_result> packings;  // the best trial's packings (UCS, E)
 };
 
 struct results {
@@ -528,10 +550,12 @@ std::string document(const parameters& p, const results& r, const std::string& c
     << " disks** (radii " << f(1e3 * a.r_min, 2) << "-" << f(1e3 * a.r_max, 2)
     << " mm, r_max / r_min = 2, packing seed " << p.model.seed << "; porosity "
     << f(a.stats.porosity, 3) << ", mean coordination " << f(a.stats.mean_coordination, 2) << ", "
-    << a.stats.bonds
-    << " bonds). The paper used 9,457 disks of 0.3-0.6 mm; `--particles 9457` reruns everything "
-       "at that size (expect about 10 times the time). The Brazilian disk is 96 mm across with "
-       "the same particle count (section 4.2).\n"
+    << a.stats.bonds << " bonds). "
+    << (a.stats.particles >= 9000 && a.stats.particles <= 10000
+            ? "This is the paper's size (section 4.1: 9,457 disks of 0.3-0.6 mm). "
+            : "**A quick run, smaller than the paper's specimen** (9,457 disks of 0.3-0.6 mm, "
+              "section 4.1), which `bash scripts/reproduce.sh` without `--quick` runs. ")
+    << "The Brazilian disk is 96 mm across with the same particle count (section 4.2).\n"
     << "- Loading: axial control moves the top platen at 0.1 m/s; radial control is the paper's "
        "rollback method (Fig 6) at a radial strain rate of 0.1 /s, the rate revised every "
     << b.interval
@@ -540,16 +564,28 @@ std::string document(const parameters& p, const results& r, const std::string& c
        "secants of section 3.1 (radial strain -0.01% to 50% of the peak).\n"
     << "- Calibration (section 3.3, Fig 7): `lab::calibrate` adjusts E_p, nu_p, sigma_c and "
        "tau_c by a damped quasi-Newton iteration (see docs/calibration.md) until UCS, E (2%), nu "
-       "(0.01) and the Brazilian strength (3%) of axial-control tests meet Table 1.\n\n";
+       "(0.01) and the Brazilian strength (3%) of axial-control tests meet Table 1"
+    << (p.calibration_seeds > 1 ? ", each the mean over " + std::to_string(p.calibration_seeds) +
+                                      " packings (seeds " + std::to_string(p.model.seed) + "-" +
+                                      std::to_string(p.model.seed + p.calibration_seeds - 1) + ")"
+                                : std::string(" on one packing"))
+    << ".\n\n";
 
   // --- calibration
   const auto& cal = r.cal;
   d << "## Calibration to Table 1\n\n"
     << "Starting from Table 2 (Case 1: E_p 146 GPa, nu_p 0.2, sigma_c 60 MPa, tau_c 245 MPa), "
-    << (cal.converged ? "every target was met after **" + std::to_string(cal.trials.size()) +
-                            " trials** (each an axial UCS test and a Brazilian test).\n\n"
-                      : "the calibration did **not** meet every target:\n\n- " +
-                            replace_all(cal.message, "\n", "\n- ") + "\n\n")
+    << (cal.converged
+            ? "every target was met after **" + std::to_string(cal.trials.size()) +
+                  " trials** (each an axial UCS test and a Brazilian test" +
+                  (p.calibration_seeds > 1
+                       ? " on each of the " + std::to_string(p.calibration_seeds) + " packings, " +
+                             std::to_string(2 * p.calibration_seeds * cal.trials.size()) +
+                             " simulations in all"
+                       : std::string()) +
+                  ").\n\n"
+            : "the calibration did **not** meet every target:\n\n- " +
+                  replace_all(cal.message, "\n", "\n- ") + "\n\n")
     << "| trial | E_p (GPa) | nu_p | sigma_c (MPa) | tau_c (MPa) | tau_c/sigma_c | UCS (MPa) "
        "| E (GPa) | nu | sigma_t (MPa) |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < cal.trials.size(); ++k) {
@@ -605,8 +641,11 @@ std::string document(const parameters& p, const results& r, const std::string& c
     const lab::macro_statistics st = lab::statistics(r.seed_runs);
     d << "## The calibrated model over " << r.seed_runs.size() << " packing seeds\n\n"
       << "The calibrated parameters on the packings of seeds " << r.seeds.front() << "-"
-      << r.seeds.back()
-      << " (axial control, Brazilian test); the first is the calibration's own.\n\n"
+      << r.seeds.back() << " (axial control, Brazilian test); "
+      << (p.calibration_seeds > 1
+              ? "the calibration fitted the mean of the first " +
+                    std::to_string(std::min(p.calibration_seeds, p.seeds)) + ".\n\n"
+              : std::string("the first is the calibration's own.\n\n"))
       << "| seed | UCS (MPa) | E (GPa) | nu | sigma_t (MPa) |\n|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < r.seed_runs.size(); ++k) {
       const auto& m = r.seed_runs[k];
@@ -622,11 +661,12 @@ std::string document(const parameters& p, const results& r, const std::string& c
       << f(st.deviation.poissons_ratio, 3) << " | " << f(st.deviation.tensile_strength / 1e6, 2)
       << " (" << f(100 * st.deviation.tensile_strength / st.mean.tensile_strength, 1)
       << "%) |\n| target (Table 1) | " << f(L.ucs, 1) << " | " << f(L.E, 2) << " | " << f(L.nu, 3)
-      << " | " << f(L.tensile, 2) << " |\n\n"
-      << "A calibration meets its targets on one packing; on another the same parameters "
-         "differ from them by about the spread above, which is as large as the tolerances "
-         "(2-3%) or larger for the strengths: at this size the tolerances are tighter than "
-         "what distinguishes one packing from another.\n\n";
+      << " | " << f(L.tensile, 2) << " |\n\n";
+    if (p.calibration_seeds == 1)
+      d << "A calibration meets its targets on one packing; on another the same parameters "
+           "differ from them by about the spread above: where the spread is as large as the "
+           "tolerances (2-3%), `--calibration_seeds` fits the mean of several packings "
+           "instead.\n\n";
   }
 
   // --- paper size
@@ -660,9 +700,12 @@ std::string document(const parameters& p, const results& r, const std::string& c
       << "As in section 5.2: tau_c / sigma_c and nu_p are held (nu_p at the calibrated Case 1 "
          "value, as the paper keeps its 0.2), E_p and the strengths (together) are calibrated "
          "to UCS "
-      << f(L.ucs, 1) << " MPa and E " << f(L.E, 1)
-      << " GPa under axial control, on the same packing as Case 1; then the Brazilian test gives "
-         "the tensile strength and both controls run to the end.\n\n"
+      << f(L.ucs, 1) << " MPa and E " << f(L.E, 1) << " GPa under axial control, on the same "
+      << (p.calibration_seeds > 1 ? std::to_string(p.calibration_seeds) + " packings" : "packing")
+      << " as Case 1; then the Brazilian test "
+      << (p.calibration_seeds > 1 ? "on each packing gives the tensile strength (their mean) "
+                                  : "gives the tensile strength ")
+      << "and both controls run to the end on packing seed " << p.model.seed << ".\n\n"
       << "| case | tau_c/sigma_c | paper: sigma_c / tau_c (MPa), E_p (GPa) | rockdem: sigma_c / "
          "tau_c (MPa), E_p (GPa) | trials | UCS (MPa), paper / rockdem | E (GPa), paper / "
          "rockdem | tensile strength (MPa), paper / rockdem | class, axial / radial | "
@@ -672,7 +715,11 @@ std::string document(const parameters& p, const results& r, const std::string& c
       << f(cal.parameters.shear_strength / 1e6, 1) << ", "
       << f(cal.parameters.youngs_modulus / 1e9, 1) << " | " << cal.trials.size() << " | "
       << f(T3.ucs_axial, 1) << " / " << f(a.res.ucs / 1e6, 1) << " | " << f(T3.E_axial, 2) << " / "
-      << f(a.E() / 1e9, 2) << " | " << f(T3.brazilian, 2) << " / " << f(r.c1_brazilian / 1e6, 2)
+      << f(a.E() / 1e9, 2) << " | " << f(T3.brazilian, 2) << " / "
+      << f((std::isfinite(cal.achieved.tensile_strength) ? cal.achieved.tensile_strength
+                                                         : r.c1_brazilian) /
+               1e6,
+           2)
       << " | " << class_name(a) << " / " << class_name(b) << " | " << f(a.band.fraction, 2) << " / "
       << f(b.band.fraction, 2) << " |\n";
     for (const auto& c : r.cases) {
@@ -946,6 +993,17 @@ void write_run(const fs::path& dir, const std::string& tag, const ucs_run& u) {
                             io::local_strain_csv(u.curve, u.local));
 }
 
+io::json packings_json(const std::vector<lab::packing_result>& packings) {
+  io::json a = io::json::array();
+  for (const lab::packing_result& q : packings) {
+    io::json e = io::json::object();
+    e["seed"] = q.seed;
+    e["results"] = lab::to_json(q.properties);
+    a.push_back(std::move(e));
+  }
+  return a;
+}
+
 io::json json_run(const ucs_run& u) {
   io::json j = io::json::object();
   j["control"] = u.control;
@@ -1000,18 +1058,30 @@ int run(parameters& p, io::options& opts, const std::string& command) {
   say("Table 2: Brazilian " + f(r.t2_brazilian / 1e6, 2) + " MPa, tension " +
       f(r.t2_tension / 1e6, 2) + " MPa");
 
-  say("calibration to Table 1");
+  say("calibration to Table 1" + (p.calibration_seeds > 1
+                                      ? ", the mean of seeds " + std::to_string(t2.seed) + " to " +
+                                            std::to_string(t2.seed + p.calibration_seeds - 1)
+                                      : std::string()));
   lab::calibration_options co;
   co.max_trials = static_cast<std::size_t>(p.max_trials);
   const lab::macro_test_settings base = settings_of(t2);
+  const ensemble::threaded_map map{static_cast<unsigned>(p.jobs)};
+  // Each trial's packings, for the spread of the best one (cleared before each calibration).
+  std::vector<std::vector<lab::packing_result>> trial_packings;
   const auto runner = [&](const lab::micro_parameters& m, const lab::measurement_request& q) {
-    return lab::run_macro_tests(base, m, q);
+    return lab::run_macro_tests_averaged(base, m, q, p.calibration_seeds, map,
+                                         &trial_packings.emplace_back());
+  };
+  const auto best_packings = [&](const lab::calibration_result& c) {
+    return c.best < trial_packings.size() ? trial_packings[c.best]
+                                          : std::vector<lab::packing_result>{};
   };
   const auto progress = [&](const lab::calibration_trial& tr, std::size_t k) {
     say(lab::describe(tr, k, co.max_trials, r.targets));
   };
   r.cal = lab::calibrate(lab::micro_of(t2), r.targets, co, runner, progress);
   if (!r.cal.converged) say("calibration: " + r.cal.message);
+  const std::vector<lab::packing_result> c1_packings = best_packings(r.cal);
   const lab::paper_parameters c1 = lab::with_micro(t2, r.cal.parameters);
 
   say("calibrated parameters (Case 1): axial, radial, Brazilian and tension tests");
@@ -1024,16 +1094,30 @@ int run(parameters& p, io::options& opts, const std::string& command) {
   say("Case 1: Brazilian " + f(r.c1_brazilian / 1e6, 2) + " MPa, tension " +
       f(r.c1_tension / 1e6, 2) + " MPa");
 
+  // The calibrated model's spread: the packings the calibration ran on are the best trial's,
+  // the others run here (their tests at once, `jobs` at a time).
+  std::vector<lab::macro_test> spread_tests;
+  for (std::int64_t k = 0; k < p.seeds; ++k) {
+    lab::macro_properties have;
+    for (const auto& q : c1_packings)
+      if (q.seed == t2.seed + k) have = q.properties;
+    if (!std::isfinite(have.ucs)) spread_tests.push_back({t2.seed + k, false});
+    if (!std::isfinite(have.tensile_strength) && k > 0) spread_tests.push_back({t2.seed + k, true});
+  }
+  std::vector<double> spread_cost;
+  for (const auto& t : spread_tests) spread_cost.push_back(t.cost());
+  const std::vector<lab::packing_result> spread = lab::results_by_packing(
+      spread_tests, map(spread_tests.size(), spread_cost, [&](std::size_t k) {
+        return lab::run_macro_test(base, r.cal.parameters, spread_tests[k]);
+      }));
   for (std::int64_t k = 0; k < p.seeds; ++k) {
     lab::macro_properties m;
-    if (k == 0) {
-      m = r.cal.achieved;
-      if (!std::isfinite(m.tensile_strength)) m.tensile_strength = r.c1_brazilian;
-    } else {
-      lab::macro_test_settings s = base;
-      s.model.seed = t2.seed + k;
-      m = lab::run_macro_tests(s, r.cal.parameters, {});
-    }
+    for (const auto* from : {&c1_packings, &spread})
+      for (const auto& q : *from)
+        if (q.seed == t2.seed + k)
+          for (const lab::property x : lab::all_properties)
+            if (!std::isfinite(lab::get(m, x))) lab::get(m, x) = lab::get(q.properties, x);
+    if (k == 0 && !std::isfinite(m.tensile_strength)) m.tensile_strength = r.c1_brazilian;
     r.seeds.push_back(t2.seed + k);
     r.seed_runs.push_back(m);
     say("seed " + std::to_string(t2.seed + k) + ": UCS " + f(m.ucs / 1e6, 1) + " MPa, E " +
@@ -1059,12 +1143,25 @@ int run(parameters& p, io::options& opts, const std::string& command) {
     lab::calibration_options o = co;
     o.fix_poissons_ratio = true;
     o.fix_strength_ratio = true;
+    trial_packings.clear();
     c.cal =
         lab::calibrate(start, t, o, runner, [&](const lab::calibration_trial& tr, std::size_t k) {
           say(lab::describe(tr, k, o.max_trials, t));
         });
+    c.packings = best_packings(c.cal);
     const lab::paper_parameters pp = lab::with_micro(t2, c.cal.parameters);
-    c.tensile = brazilian(pp);
+    // The tensile strength: the Brazilian test on the packings the case was calibrated on.
+    const std::vector<lab::macro_test> discs =
+        lab::macro_tests(base, {false, true}, p.calibration_seeds);
+    const std::vector<double> disc_cost(discs.size(), 1.0);
+    double sum = 0;
+    for (const lab::macro_properties& m : map(discs.size(), disc_cost, [&](std::size_t k) {
+           return lab::run_macro_test(base, c.cal.parameters, discs[k]);
+         })) {
+      c.tensile_runs.push_back(m.tensile_strength);
+      sum += m.tensile_strength;
+    }
+    c.tensile = sum / static_cast<double>(c.tensile_runs.size());
     c.axial = run_ucs(pp, "axial", band);
     say(describe_run("Case " + std::to_string(pc->number), c.axial));
     c.radial = run_ucs(pp, "radial", band);
@@ -1073,7 +1170,7 @@ int run(parameters& p, io::options& opts, const std::string& command) {
     r.cases.push_back(std::move(c));
   }
 
-  if (p.paper_size > 0) {
+  if (p.paper_size > 0 && p.paper_size != t2.particles) {
     r.paper_size = p.paper_size;
     say("paper size (" + std::to_string(p.paper_size) +
         " disks): Table 2 axial; calibrated axial and Brazilian");
@@ -1105,6 +1202,7 @@ int run(parameters& p, io::options& opts, const std::string& command) {
   j["table2_tension_MPa"] = r.t2_tension / 1e6;
   io::json calibration = io::json::object();
   lab::add_json_members(calibration, r.cal, r.targets);
+  calibration["best_trial_packings"] = packings_json(c1_packings);
   j["calibration"] = std::move(calibration);
   j["case1_axial"] = json_run(r.c1_axial);
   j["case1_radial"] = json_run(r.c1_radial);
@@ -1129,6 +1227,10 @@ int run(parameters& p, io::options& opts, const std::string& command) {
     lab::add_json_members(cal, c.cal, t);
     e["calibration"] = std::move(cal);
     e["tensile_strength_MPa"] = c.tensile / 1e6;
+    io::json runs = io::json::array();
+    for (const double v : c.tensile_runs) runs.push_back(v / 1e6);
+    e["tensile_strength_runs_MPa"] = std::move(runs);
+    e["packings"] = packings_json(c.packings);
     e["axial"] = json_run(c.axial);
     e["radial"] = json_run(c.radial);
     table4.push_back(std::move(e));

@@ -3,7 +3,8 @@
 # simulations of each trial (2 packings x the compression and the Brazilian test) and of the seed
 # study run one after the other (--jobs 1), on two threads (--jobs 2) or, where calibrate is
 # built with MPI, over two ranks (mpirun -np 2 --oversubscribe). The counts of simulations are
-# those of the trials: 2 trials x 2 packings x 2 tests, and 2 seeds x 2 tests.
+# those of the trials: 2 trials x 2 packings x 2 tests, and of the seed study of 3 packings, whose
+# first 2 are the best trial's: 1 seed x 2 tests.
 # Arguments: CALIBRATE WORK_DIR MPIEXEC (MPIEXEC: the launcher, or "none" without MPI).
 set -euo pipefail
 calibrate=$1
@@ -17,7 +18,7 @@ fail() {
   echo "FAIL: $*" >&2
   exit 1
 }
-args=(--particles 300 --max_trials 2 --seeds 2 --calibration_seeds 2)
+args=(--particles 300 --max_trials 2 --seeds 3 --calibration_seeds 2)
 
 # Exit status 3: two trials do not meet the targets; that is not what is checked here.
 run() {
@@ -33,7 +34,7 @@ run() {
 
 run serial "$calibrate" --jobs 1
 grep -q '"simulations": 8,' serial/calibration.json || fail "simulations is not 8"
-grep -q '"seed_simulations": 4,' serial/calibration.json || fail "seed_simulations is not 4"
+grep -q '"seed_simulations": 2,' serial/calibration.json || fail "seed_simulations is not 2"
 run jobs2 "$calibrate" --jobs 2
 cmp serial/calibration.json jobs2/calibration.json || fail "--jobs 2 differs from --jobs 1"
 if [ "$mpiexec" != none ]; then

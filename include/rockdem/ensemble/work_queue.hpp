@@ -10,12 +10,14 @@
 #include <algorithm>
 #include <condition_variable>
 #include <cstddef>
+#include <cstring>
 #include <exception>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -115,5 +117,30 @@ std::vector<std::string> run_local(std::size_t n, const std::vector<std::size_t>
   if (failure) std::rethrow_exception(failure);
   return results;
 }
+
+/// @brief run_local as a map for callers that take `map(n, cost, task)`
+/// (lab::run_macro_tests_averaged): task(k) for k < n on `jobs` threads, the longest first by
+/// cost[k], the results by k. A task's result is a trivially copyable value.
+struct threaded_map {
+  unsigned jobs = 1;
+
+  template <class Task>
+  auto operator()(std::size_t n, const std::vector<double>& cost, Task&& task) const {
+    using result = std::invoke_result_t<Task&, std::size_t>;
+    static_assert(std::is_trivially_copyable_v<result>,
+                  "threaded_map: a task's result must be trivially copyable");
+    const auto one = [&](std::size_t k) {
+      const result r = task(k);
+      std::string bytes(sizeof r, '\0');
+      std::memcpy(bytes.data(), &r, sizeof r);
+      return bytes;
+    };
+    const std::vector<std::string> raw =
+        run_local(n, longest_first(cost), jobs, one, [](std::size_t, const std::string&) {});
+    std::vector<result> out(n);
+    for (std::size_t k = 0; k < n; ++k) std::memcpy(&out[k], raw[k].data(), sizeof out[k]);
+    return out;
+  }
+};
 
 }  // namespace rockdem::ensemble

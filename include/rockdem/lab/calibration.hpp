@@ -818,36 +818,48 @@ inline macro_properties run_macro_test(const macro_test_settings& s, const micro
   return out;
 }
 
+/// @brief One packing's results within a trial: its compression and Brazilian tests together.
+struct packing_result {
+  std::int64_t seed = 0;
+  macro_properties properties;  ///< NaN where the packing's tests did not measure it
+};
+
+/// @brief The results of a trial's simulations (`results[k]` of `tests[k]`) by packing, in the
+/// order the packings first appear in `tests` (seed order for macro_tests).
+inline std::vector<packing_result> results_by_packing(
+    const std::vector<macro_test>& tests, const std::vector<macro_properties>& results) {
+  if (tests.size() != results.size())
+    throw std::invalid_argument("results_by_packing: one result per test");
+  std::vector<packing_result> runs;
+  for (std::size_t k = 0; k < tests.size(); ++k) {
+    const auto at = std::find_if(runs.begin(), runs.end(),
+                                 [&](const packing_result& r) { return r.seed == tests[k].seed; });
+    packing_result& r =
+        at == runs.end() ? runs.emplace_back(packing_result{tests[k].seed, {}}) : *at;
+    const macro_properties& x = results[k];
+    if (tests[k].tension) {
+      r.properties.tensile_strength = x.tensile_strength;
+    } else {
+      r.properties.ucs = x.ucs;
+      r.properties.youngs_modulus = x.youngs_modulus;
+      r.properties.poissons_ratio = x.poissons_ratio;
+    }
+  }
+  return runs;
+}
+
 /// @brief The trial's properties from the results of its simulations (`results[k]` of
 /// `tests[k]`): each property averaged, in seed order, over the packings where it could be
 /// measured (NaN where none could).
 inline macro_properties combine_macro_tests(const std::vector<macro_test>& tests,
                                             const std::vector<macro_properties>& results) {
-  if (tests.size() != results.size())
-    throw std::invalid_argument("combine_macro_tests: one result per test");
-  // One entry per packing, its compression and Brazilian results together.
-  std::vector<std::int64_t> seeds;
-  std::vector<macro_properties> runs;
-  for (std::size_t k = 0; k < tests.size(); ++k) {
-    const auto at = std::find(seeds.begin(), seeds.end(), tests[k].seed);
-    const std::size_t q = static_cast<std::size_t>(at - seeds.begin());
-    if (at == seeds.end()) seeds.push_back(tests[k].seed), runs.emplace_back();
-    macro_properties& r = runs[q];
-    const macro_properties& x = results[k];
-    if (tests[k].tension) {
-      r.tensile_strength = x.tensile_strength;
-    } else {
-      r.ucs = x.ucs;
-      r.youngs_modulus = x.youngs_modulus;
-      r.poissons_ratio = x.poissons_ratio;
-    }
-  }
   macro_properties mean;
+  const std::vector<packing_result> runs = results_by_packing(tests, results);
   for (const property p : all_properties) {
     double sum = 0;
     int n = 0;
     for (const auto& r : runs)
-      if (std::isfinite(get(r, p))) sum += get(r, p), ++n;
+      if (std::isfinite(get(r.properties, p))) sum += get(r.properties, p), ++n;
     if (n > 0) get(mean, p) = sum / n;
   }
   return mean;
@@ -868,17 +880,20 @@ struct run_in_order {
 /// s.model.seed, +1, ...), each averaged over those where it could be measured: a calibration on
 /// this runner fits the model rather than one packing of it. `map(n, cost, task)` runs task(k)
 /// for k < n (`cost[k]`: its expected length) and returns the results by k: one after the other
-/// (run_in_order), on threads or over MPI ranks; the results are the same bits.
+/// (run_in_order), on threads or over MPI ranks; the results are the same bits. `by_packing`,
+/// where given, receives each packing's own results (results_by_packing), for their spread.
 template <class Map = run_in_order>
 macro_properties run_macro_tests_averaged(const macro_test_settings& s, const micro_parameters& m,
                                           const measurement_request& req, std::int64_t packings,
-                                          Map&& map = {}) {
+                                          Map&& map = {},
+                                          std::vector<packing_result>* by_packing = nullptr) {
   const std::vector<macro_test> tests = macro_tests(s, req, packings);
   std::vector<double> cost;
   cost.reserve(tests.size());
   for (const macro_test& t : tests) cost.push_back(t.cost());
   const std::vector<macro_properties> results =
       map(tests.size(), cost, [&](std::size_t k) { return run_macro_test(s, m, tests[k]); });
+  if (by_packing) *by_packing = results_by_packing(tests, results);
   return combine_macro_tests(tests, results);
 }
 
