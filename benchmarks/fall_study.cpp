@@ -13,9 +13,12 @@
 // stdout: one line of `key=value` pairs: the packing, the time step, four P-wave transits of the
 // specimen height, the peak, the step and stress at the hold, and the steps from the last point
 // above 95% of the peak to the first below 90%, 75%, 60% and 50% (-1: not reached), the fall's
-// recorded points between 95% and 50% and its largest drop and rise (measure::describe_fall).
+// recorded points between 95% and 50% and its largest drop and rise (measure::describe_fall),
+// and the bonds broken by the peak, by the hold and by the end, with the steps from the hold to
+// the last recorded point where more broke. --hold_velocity < 0 backs the platen off from the
+// hold instead of holding it: whether unloading the specimen stops the cracking, and how soon.
 // `--curve FILE` writes the recorded curve of the second pass (step, time_s, axial_strain,
-// radial_strain, axial_stress_MPa, platen_velocity_m_s).
+// radial_strain, axial_stress_MPa, platen_velocity_m_s, cracks).
 
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/options.hpp>
@@ -41,6 +44,7 @@ struct parameters {
   lab::loading_options loading;   // --mode control: the run; hold: platen_velocity, record_every
   double platen_velocity = 0.05;  // m/s, axial control up to the hold
   double hold_fraction = 0.975;   // hold once the stress is below this x peak after the peak
+  double hold_velocity = 0;       // m/s, the platen's speed from there on (< 0: backing off)
   double end_fraction = 0.48;     // stop holding once the stress is below this x peak
   std::int64_t record_every = 50;
   std::int64_t max_hold_steps = 400'000;
@@ -58,15 +62,19 @@ io::options make_options(parameters& p) {
   o.real("platen_velocity", p.platen_velocity, 0, 100, "axial control platen speed, m/s", true)
       .real("hold_fraction", p.hold_fraction, 0, 1,
             "hold the platen once the stress is below this x peak after the peak", true)
+      .real("hold_velocity", p.hold_velocity, -100, 100,
+            "platen speed from the hold on, m/s, positive compressing (0: held still; < 0: "
+            "backing off at that speed, to see whether unloading stops the cracking)")
       .real("end_fraction", p.end_fraction, 0, 1, "stop once the stress is below this x peak", true)
       .integer("record_every", p.record_every, 1, 100'000,
                "steps between curve points (and between the axial control's calls)")
       .integer("max_hold_steps", p.max_hold_steps, 1, 1'000'000'000,
                "most steps with the platen held")
       .text("curve", p.curve, "write the recorded curve to this CSV file (optional)")
-      .choice("mode", p.mode, {"hold", "control"},
+      .choice("mode", p.mode, {"hold", "control", "switch"},
               "hold: the platen held still after the peak; control: one paper_ucs run with "
-              "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it");
+              "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it; "
+              "switch: the radial control (rollback, --loading_* options) from the hold on");
   o.real("loading_radial_strain_rate", p.loading.radial_strain_rate, 0, 1e3,
          "--mode control: target radial strain rate, 1/s", true)
       .integer("loading_interval", p.loading.interval, 0, 100'000'000,
@@ -142,9 +150,40 @@ int run(const parameters& p) {
   const measure::curve_point held = rig.curve.back();
   if (held.step != c1[ih].step || held.axial_stress != c1[ih].axial_stress)
     throw std::runtime_error("the second pass does not repeat the first");
-  rig.set_platen_velocity(sim, 0.0);
   const auto n = static_cast<std::uint64_t>(p.record_every);
   std::uint64_t hold_steps = 0;
+  if (p.mode == "switch") {
+    // The paper's control from the hold on, its target rate counted from there.
+    control::rollback<> c = lab::radial_rollback(p.loading, p.model, so.height, sim.dt);
+    c.start(sim, rig);
+    std::string failure;
+    try {
+      while (rig.curve.back().axial_stress >= p.end_fraction * peak &&
+             sim.st.step - held.step < static_cast<std::uint64_t>(p.max_hold_steps))
+        c.advance(sim, rig);
+    } catch (const control::control_error& e) {
+      failure = e.what();
+    }
+    hold_steps = sim.st.step - held.step;
+    const measure::post_peak_fall f = measure::describe_fall(rig.curve, {}, rig.interval_log);
+    const measure::behaviour b = measure::classify(f, {});
+    std::printf(
+        "seed=%lld peak_MPa=%.3f hold_stress_pct=%.2f interval=%llu steps_run=%llu "
+        "end_stress_pct=%.2f fall_points=%zu fall_intervals=%zu "
+        "fall_intervals_out_of_tolerance=%zu fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f "
+        "fall_retreat=%.4f misses=%llu behaviour=%s control_failure=%d\n",
+        static_cast<long long>(p.model.seed), peak / 1e6, 100 * held.axial_stress / peak,
+        static_cast<unsigned long long>(c.interval), static_cast<unsigned long long>(hold_steps),
+        100 * rig.curve.back().axial_stress / peak, f.points, f.intervals,
+        f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat,
+        static_cast<unsigned long long>(c.misses), measure::to_string(b), failure.empty() ? 0 : 1);
+    if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
+    return 0;
+  }
+  rig.set_platen_velocity(sim, p.hold_velocity);
+  const auto cracks = [](const measure::curve_point& q) {
+    return q.tensile_cracks + q.shear_cracks;
+  };
   while (rig.curve.back().axial_stress >= p.end_fraction * peak &&
          hold_steps < static_cast<std::uint64_t>(p.max_hold_steps)) {
     rig.advance(sim, n);
@@ -156,12 +195,17 @@ int run(const parameters& p) {
   const std::size_t from = f.first - 1;  // the last point above 95% of the peak
   const double dt = sim.dt;
   const double transits = lab::four_transits(p.model, p.model.height_mm * 1e-3);
+  // The cracks from the hold on, and the step of the last recorded point where their count grew.
+  std::uint64_t last_crack_step = held.step;
+  for (std::size_t i = 1; i < c.size(); ++i)
+    if (c[i].step > held.step && cracks(c[i]) > cracks(c[i - 1])) last_crack_step = c[i].step;
   std::printf(
       "particles=%zu bonds=%zu seed=%lld damping_ratio=%g dt_s=%.6e four_transits_us=%.3f "
       "peak_MPa=%.3f peak_step=%llu hold_step=%llu hold_stress_pct=%.2f collapsed=%d "
       "hold_steps_run=%llu end_stress_pct=%.2f to_90_steps=%lld to_75_steps=%lld "
       "to_60_steps=%lld to_50_steps=%lld fall_points=%zu fall_max_drop_pct=%.2f "
-      "fall_max_rise_pct=%.2f\n",
+      "fall_max_rise_pct=%.2f hold_velocity=%g cracks_at_peak=%llu cracks_at_hold=%llu "
+      "cracks_at_end=%llu last_crack_after_hold_steps=%llu\n",
       sim.st.particles.size(), pk.packing.bonds.size(), static_cast<long long>(p.model.seed),
       p.model.damping_ratio, dt, transits * 1e6, peak / 1e6,
       static_cast<unsigned long long>(c1[ip].step), static_cast<unsigned long long>(held.step),
@@ -169,14 +213,17 @@ int run(const parameters& p) {
       static_cast<unsigned long long>(hold_steps), 100 * c.back().axial_stress / peak,
       steps_below(c, from, peak, 0.9), steps_below(c, from, peak, 0.75),
       steps_below(c, from, peak, 0.6), steps_below(c, from, peak, 0.5), f.points, 100 * f.max_drop,
-      100 * f.max_rise);
+      100 * f.max_rise, p.hold_velocity, static_cast<unsigned long long>(cracks(c1[ip])),
+      static_cast<unsigned long long>(cracks(held)),
+      static_cast<unsigned long long>(cracks(c.back())),
+      static_cast<unsigned long long>(last_crack_step - held.step));
   if (!p.curve.empty()) {
     std::ostringstream s;
     s.precision(17);
-    s << "step,time_s,axial_strain,radial_strain,axial_stress_MPa,platen_velocity_m_s\n";
+    s << "step,time_s,axial_strain,radial_strain,axial_stress_MPa,platen_velocity_m_s,cracks\n";
     for (const auto& q : c)
       s << q.step << ',' << q.time << ',' << q.axial_strain << ',' << q.radial_strain << ','
-        << q.axial_stress / 1e6 << ',' << q.platen_velocity << '\n';
+        << q.axial_stress / 1e6 << ',' << q.platen_velocity << ',' << cracks(q) << '\n';
     io::write_file_atomically(p.curve, s.str());
   }
   return 0;
