@@ -1,9 +1,10 @@
 // Core engine benchmarks: one full step of the paper-size bonded specimen (Hertz contacts, platens,
 // critical damping), intact and after failure; the bond step alone (bonds, dashpots, integration:
 // with explicit dashpots, the same work as benchmarks/lean_loop.cpp; with the default semi-implicit
-// ones, which allow a 9x longer step); the bond kernel and contact detection. Each at 1 and 2
-// threads (real time). items_per_second = particle-steps per second. PaperSpecimenThreadScaling
-// times 1 against 2 threads in alternating bursts.
+// ones, which allow a 9x longer step); the same two with the PFC parallel bond; the bond kernel and
+// contact detection. Each at 1 and 2 threads (real time). items_per_second = particle-steps per
+// second. PaperSpecimenThreadScaling times 1 against 2 threads in alternating bursts,
+// ParallelBondAgainstPaperBond the parallel bond against the paper's.
 
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
@@ -201,6 +202,111 @@ void PaperSpecimenSchedules(benchmark::State& state) {
   state.counters["speedup_one_pass"] = median(ro);
 }
 BENCHMARK(PaperSpecimenSchedules)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The PFC parallel bond (bond/parallel_bond.hpp) on the paper's specimen, with the stiffnesses of
+// the paper's bonds on average: kn_bar = mean kn / mean 2R and ks_bar = mean ks / mean 2R over the
+// specimen's bonds (R = min(r_a, r_b), lambda = 1), and the paper's strengths times 10, so that
+// no bond breaks in the timed window (the breakage test runs at every step all the same).
+bond::parallel_bond paper_like_parallel_bond() {
+  static const bond::parallel_bond law = [] {
+    const bond::timoshenko_beam beam{};
+    const auto& pk = paper_packing();
+    double kn = 0, ks = 0, width = 0;
+    for (const auto& [a, b] : pk.bonds) {
+      const auto s = beam.make_state(pk.r[a], pk.r[b], pk.r[a] + pk.r[b]);
+      kn += beam.normal_stiffness(s);
+      ks += beam.shear_stiffness(s);
+      width += 2.0 * std::min(pk.r[a], pk.r[b]);
+    }
+    bond::parallel_bond p;
+    p.normal_stiffness_per_area = kn / width;
+    p.shear_stiffness_per_area = ks / width;
+    p.tensile_strength = 10 * beam.tensile_strength;
+    p.shear_strength = 10 * beam.shear_strength;
+    return p;
+  }();
+  return law;
+}
+
+// The paper's model with the parallel bond in place of the paper's (full step, as
+// PaperSpecimenFullStep).
+using parallel_bond_model = model<bond::parallel_bond>;
+void PaperSpecimenFullStepParallelBond(benchmark::State& state) {
+  laws<parallel_bond_model> law;
+  law.bond = paper_like_parallel_bond();
+  auto t = paper_test<parallel_bond_model>(threads_of(state), law);
+  for (auto _ : state) step(t.sim);
+  counters(state, t.sim);
+  state.counters["broken"] = static_cast<double>(t.sim.st.broken);
+}
+BENCHMARK(PaperSpecimenFullStepParallelBond)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+// Bonds, semi-implicit dashpots and leapfrog only, as PaperSpecimenBondStepSemiImplicit.
+void PaperSpecimenBondStepParallelBond(benchmark::State& state) {
+  using M = model<bond::parallel_bond, contact::none>;
+  laws<M> law;
+  law.bond = paper_like_parallel_bond();
+  auto t = paper_test<M>(threads_of(state), law);
+  for (auto _ : state) step(t.sim);
+  counters(state, t.sim);
+}
+BENCHMARK(PaperSpecimenBondStepParallelBond)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+// The parallel bond against the paper's bond in one process, one thread: the two specimens
+// stepped in alternating bursts of 50 steps (the machine's drift hits both alike), Arg 0 the full
+// step of the paper's model, Arg 1 the bond step (no contacts). `ratio`: the median over the
+// iterations of the parallel bond's burst time over the paper bond's.
+template <class M, class P>
+void alternate(benchmark::State& state, lab::compression_test<M> paper,
+               lab::compression_test<P> parallel) {
+  using clock = std::chrono::steady_clock;
+  constexpr int burst = 50;
+  for (int k = 0; k < burst; ++k) step(paper.sim), step(parallel.sim);
+  std::vector<double> tp, tq, ratio;
+  for (auto _ : state) {
+    const auto a = clock::now();
+    for (int k = 0; k < burst; ++k) step(paper.sim);
+    const auto b = clock::now();
+    for (int k = 0; k < burst; ++k) step(parallel.sim);
+    const auto c = clock::now();
+    tp.push_back(std::chrono::duration<double, std::micro>(b - a).count() / burst);
+    tq.push_back(std::chrono::duration<double, std::micro>(c - b).count() / burst);
+    ratio.push_back(tq.back() / tp.back());
+  }
+  const double n = static_cast<double>(paper.sim.st.particles.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * burst * n));
+  state.counters["particles"] = n;
+  state.counters["us_per_step_paper_bond"] = median(tp);
+  state.counters["us_per_step_parallel_bond"] = median(tq);
+  state.counters["ratio"] = median(ratio);
+  state.counters["broken"] = static_cast<double>(paper.sim.st.broken + parallel.sim.st.broken);
+}
+void ParallelBondAgainstPaperBond(benchmark::State& state) {
+  if (state.range(0) == 0) {
+    laws<parallel_bond_model> law;
+    law.bond = paper_like_parallel_bond();
+    alternate(state, paper_test<paper_model>(1), paper_test<parallel_bond_model>(1, law));
+  } else {
+    using A = model<bond::timoshenko_beam, contact::none>;
+    using B = model<bond::parallel_bond, contact::none>;
+    laws<B> law;
+    law.bond = paper_like_parallel_bond();
+    alternate(state, paper_test<A>(1), paper_test<B>(1, law));
+  }
+}
+BENCHMARK(ParallelBondAgainstPaperBond)
+    ->Arg(0)
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The bond kernel alone (forces and dashpots, no integration).
 void BondKernel(benchmark::State& state) {

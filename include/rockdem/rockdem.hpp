@@ -10,6 +10,7 @@
 /// the Boost.Odeint adapter, integrate/external/odeint.hpp.
 
 #include "rockdem/bond/none.hpp"
+#include "rockdem/bond/parallel_bond.hpp"
 #include "rockdem/bond/timoshenko_beam.hpp"
 #include "rockdem/boundary/platen.hpp"
 #include "rockdem/contact/hertz_line.hpp"

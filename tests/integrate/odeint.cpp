@@ -52,6 +52,14 @@ static_assert(ig::OdeintModel<grains>);
 static_assert(ig::OdeintModel<
               rockdem::model<timoshenko_beam, rockdem::contact::linear_spring<frictionless>>>);
 static_assert(!ig::OdeintModel<rockdem::paper_model>);  // Coulomb friction (eq 24)
+// Any bond law with a total form (bond::TotalFormBondLaw), and none without one.
+static_assert(ig::OdeintModel<rockdem::model<rockdem::bond::parallel_bond, rockdem::contact::none,
+                                             rockdem::damping::none>>);
+struct beam_without_total_form : timoshenko_beam {
+  void bonded_distance() const = delete;
+};
+static_assert(!ig::OdeintModel<rockdem::model<beam_without_total_form, rockdem::contact::none,
+                                              rockdem::damping::none>>);
 static_assert(!ig::OdeintModel<rockdem::model<timoshenko_beam, rockdem::contact::none,
                                               rockdem::damping::local_cundall>>);
 

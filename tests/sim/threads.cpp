@@ -18,16 +18,17 @@ namespace {
 using namespace rockdem_test;
 using M = rockdem::paper_model;
 
-// The paper's bond law without its lane functions: the step then takes every bond one at a time
-// (sim/bond_loop.inl, lane_law), through the law's scalar update.
+// The paper's bond law without its lane update: not a bond::LaneBondLaw, so the step takes every
+// bond one at a time (sim/bond_loop.inl), through the law's scalar update.
 struct one_at_a_time_beam : rockdem::bond::timoshenko_beam {
   template <class T>
-  void springs(const T&, const T&, const T&, T&, T&, const T&, const T&, const T&, double,
-               T&) const = delete;
+  void update_lanes(lanes<T>&, const rockdem::bond::lane_kinematics<T>&, double,
+                    rockdem::bond::lane_force<T>&) const = delete;
 };
 using Scalar = rockdem::model<one_at_a_time_beam>;
-static_assert(rockdem::detail::generic::lane_law<M::bond_law>);
-static_assert(!rockdem::detail::generic::lane_law<Scalar::bond_law>);
+using engine_lanes = rockdem::detail::generic::bond_vec;
+static_assert(rockdem::bond::LaneBondLaw<M::bond_law, engine_lanes>);
+static_assert(!rockdem::bond::LaneBondLaw<Scalar::bond_law, engine_lanes>);
 
 template <class Model = M>
 rockdem::simulation<Model> compressed_specimen(unsigned threads, bool rows = false,

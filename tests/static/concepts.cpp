@@ -1,12 +1,14 @@
 // Compile-time tests of the policy concepts (shape, bond, contact, damping, integrate), both ways:
 // every shipped model satisfies its concept, and near misses (one member missing or of the wrong
-// type) do not. Then the zero-cost promises: a frictionless, bondless scene stores no tangential
-// history, no bond list and no rotational state. The static_asserts fail the build; the test case
-// repeats the layout facts at run time so that ctest reports them.
+// type) do not; a contact law without energy accounting is a ContactLaw, not an
+// AuditedContactLaw. Then the zero-cost promises: a frictionless, bondless scene stores no
+// tangential history, no bond list and no rotational state. The static_asserts fail the build; the
+// test case repeats the layout facts at run time so that ctest reports them.
 #include <rockdem/rockdem.hpp>
 
 #include <doctest/doctest.h>
 
+#include <cstddef>
 #include <optional>
 #include <type_traits>
 
@@ -100,6 +102,37 @@ static_assert(!bond::BondLaw<bond_update_returns_double>);
 static_assert(!bond::BondLaw<bond_failure_returns_bool>);
 static_assert(!bond::BondLaw<bond_state_mismatch>);
 static_assert(!bond::BondLaw<bond_no_flags>);
+static_assert(bond::BondLaw<bond::parallel_bond>);
+
+// --- LaneBondLaw, TotalFormBondLaw: the optional refinements ----------------------------------
+static_assert(bond::LaneBondLaw<bond::timoshenko_beam, double>);
+static_assert(bond::LaneBondLaw<bond::parallel_bond, double>);
+static_assert(!bond::LaneBondLaw<bond::none, double>);
+static_assert(!bond::LaneBondLaw<bond_ok, double>);  // a plain BondLaw runs bond by bond
+static_assert(bond::TotalFormBondLaw<bond::timoshenko_beam>);
+static_assert(bond::TotalFormBondLaw<bond::parallel_bond>);
+static_assert(!bond::TotalFormBondLaw<bond::none>);
+static_assert(!bond::TotalFormBondLaw<bond_ok>);
+#if defined(__GNUC__)
+using lane_v2 = double __attribute__((vector_size(2 * sizeof(double))));
+static_assert(bond::LaneBondLaw<bond::timoshenko_beam, lane_v2>);
+static_assert(bond::LaneBondLaw<bond::parallel_bond, lane_v2>);
+#endif
+// Near misses: the paper's bond with one lane member hidden or retyped.
+struct lanes_no_store : bond::timoshenko_beam {
+  template <class T, std::size_t W>
+  static void store(state_type* const (&)[W], int) {}
+};
+struct lanes_breakage_without_load : bond::timoshenko_beam {
+  template <class T, class Mask>
+  void fails_lanes(const lanes<T>&, const T&, Mask&) const {}
+};
+struct total_form_no_setter : bond::timoshenko_beam {
+  void set_shear_and_moment() const {}
+};
+static_assert(!bond::LaneBondLaw<lanes_no_store, double>);
+static_assert(!bond::LaneBondLaw<lanes_breakage_without_load, double>);
+static_assert(!bond::TotalFormBondLaw<total_form_no_setter>);
 
 // --- ContactLaw ------------------------------------------------------------------------------
 static_assert(contact::ContactLaw<contact::hertz_line<contact::coulomb>>);
@@ -126,6 +159,60 @@ struct contact_no_wall_state {
 static_assert(!contact::ContactLaw<contact_update_returns_double>);
 static_assert(!contact::ContactLaw<contact_energy_returns_void>);
 static_assert(!contact::ContactLaw<contact_no_wall_state>);
+
+// --- AuditedContactLaw: the energy accounting observe::energy_audit requires ------------------
+static_assert(contact::AuditedContactLaw<contact::hertz_line<contact::coulomb>>);
+static_assert(contact::AuditedContactLaw<contact::hertz_line<contact::frictionless>>);
+static_assert(contact::AuditedContactLaw<contact::linear_spring<contact::coulomb>>);
+static_assert(contact::AuditedContactLaw<contact::linear_spring<contact::frictionless>>);
+static_assert(contact::AuditedContactLaw<contact::none>);
+static_assert(!contact::AuditedContactLaw<int>);
+// A complete contact law written from ContactLaw alone: the engine runs it (a model takes it),
+// the audit does not (its static_assert names AuditedContactLaw).
+struct contact_plain {
+  static constexpr bool has_contacts = true;
+  static constexpr bool uses_rotation = true;
+  struct state_type {
+    double us = 0;
+  };
+  using wall_state_type = state_type;
+  void validate() const {}
+  state_type make_state(double, double) const { return {}; }
+  state_type make_wall_state(double, const boundary::platen&) const { return {}; }
+  contact::force update(state_type&, double, double, double) const { return {}; }
+  contact::force update_wall(state_type&, const boundary::platen&, double, double, double) const {
+    return {};
+  }
+  void reset(state_type&) const {}
+  void reset_wall(state_type&) const {}
+  double tangent_stiffness(const state_type&, double) const { return 0; }
+  double wall_tangent_stiffness(const state_type&, double) const { return 0; }
+  double strain_energy(const state_type&, double) const { return 0; }
+  double wall_strain_energy(const state_type&, double) const { return 0; }
+};
+static_assert(contact::ContactLaw<contact_plain>);
+static_assert(!contact::AuditedContactLaw<contact_plain>);
+template <class C>
+concept contact_model_takes = requires {
+  typename model<bond::none, C, damping::none>;
+};
+static_assert(contact_model_takes<contact_plain>);
+// Near misses: the accounting of a real law with one member retyped or hidden.
+struct contact_work_returns_double : contact::linear_spring<> {
+  double tangential_work(const state_type&, const contact::force&, const state_type&,
+                         const contact::force&, double, double) const {
+    return 0;
+  }
+};
+struct contact_no_wall_opening : contact::hertz_line<> {
+  void wall_opening_energy() const = delete;
+};
+struct contact_no_tangential_force : contact::hertz_line<> {
+  void tangential_force() const = delete;
+};
+static_assert(!contact::AuditedContactLaw<contact_work_returns_double>);
+static_assert(!contact::AuditedContactLaw<contact_no_wall_opening>);
+static_assert(!contact::AuditedContactLaw<contact_no_tangential_force>);
 
 // --- Damper ----------------------------------------------------------------------------------
 static_assert(damping::Damper<damping::critical_viscous<damping::semi_implicit>>);

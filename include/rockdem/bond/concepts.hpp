@@ -1,18 +1,28 @@
 #pragma once
 /// @file
-/// @brief The bond-law slot.
+/// @brief The bond-law slot: the contract every bond law meets (BondLaw) and two optional
+/// refinements, the lane interface that the step's SIMD bond loop runs (LaneBondLaw) and the
+/// total form that the Odeint adapter evaluates (TotalFormBondLaw). docs/architecture.md, "The
+/// bond-law contract", tabulates them.
 
 #include "rockdem/bond/crack.hpp"
 #include "rockdem/bond/kinematics.hpp"
 
 #include <concepts>
+#include <cstddef>
 #include <optional>
+#include <utility>
 
 namespace rockdem::bond {
 
 /// @brief A bond law: parameters as a value type, a per-bond `state_type` it declares, a factory
 /// for the state of a new bond, the force update for one step and the breakage test.
 /// `has_bonds` is false for the "no bond" law: the engine then stores no bond list at all.
+///
+/// `check_failure` is the one breakage test the engine asks: after every update, and the bond
+/// breaks exactly when it gives a crack. The engine calls it for every bond that the SIMD groups
+/// do not take (every bond of a law without lanes), so its intact path should be cheap: test,
+/// then build the crack only when the bond breaks.
 template <class B>
 concept BondLaw = requires(const B& law, typename B::state_type& s, const kinematics& k, double dt,
                            double r) {
@@ -27,6 +37,66 @@ concept BondLaw = requires(const B& law, typename B::state_type& s, const kinema
   { law.shear_stiffness(s) } -> std::same_as<double>;
   { law.rotational_stiffness(s) } -> std::same_as<double>;
   { law.strain_energy(s, r) } -> std::same_as<double>;
+};
+
+/// @brief Numbers per lane group of V: 1 for a double, W for a vector of W doubles (GCC/Clang's
+/// vector extension).
+template <class V>
+inline constexpr std::size_t lane_count = sizeof(V) / sizeof(double);
+
+/// @brief What a lane comparison gives: bool for a double, a vector of all-ones or zero integers
+/// for a vector of doubles.
+template <class V>
+using lane_mask = decltype(std::declval<const V&>() <= std::declval<const V&>());
+
+/// @brief Lane i of v: v itself for a double.
+template <class V>
+inline double lane_of(const V& v, std::size_t i) {
+  if constexpr (std::same_as<V, double>) {
+    (void)i;
+    return v;
+  } else {
+    return v[i];
+  }
+}
+
+/// @brief A bond law that also runs W = lane_count<V> bonds at once on vectors V of doubles (the
+/// step's SIMD bond loop, sim/bond_loop.inl, with V of 2 or 4 doubles; always checkable with
+/// V = double). The law declares `lanes<V>`, its numbers of one step for W bonds, and:
+/// - `gather<V, W>(states, l)`: the W bonds' states into the lanes;
+/// - `update_lanes<V>(l, k, dt, f)`: the step's update from the lanes and the pairs' kinematics
+///   (distance, vs, dw) into the whole load f (fn, fs, m), the lanes' history advanced;
+/// - `fails_lanes<V>(l, f, broke)`: the breakage test on the whole load, moment included, into a
+///   mask; it must hold in every lane where check_failure gives a crack (where it holds more
+///   often, those groups run bond by bond, which costs only time);
+/// - `store<V, W>(states, l)`: the lanes' history back into the W states.
+/// Lane i must give the bits of update() on bond i: the loop takes a group whole when no bond of
+/// it breaks and bond by bond otherwise, and a run must not depend on which. Vectors are taken
+/// and given by reference only: the loop is compiled for more than one instruction set, and a
+/// vector passed by value would change the ABI between them.
+template <class B, class V>
+concept LaneBondLaw = BondLaw<B> &&
+    requires(const B& law, const typename B::state_type* const (&in)[lane_count<V>],
+             typename B::state_type* const (&out)[lane_count<V>], typename B::template lanes<V>& l,
+             const lane_kinematics<V>& k, lane_force<V>& f, lane_mask<V>& broke, double dt) {
+  law.template gather<V, lane_count<V>>(in, l);
+  law.template update_lanes<V>(l, k, dt, f);
+  law.template fails_lanes<V>(std::as_const(l), std::as_const(f), broke);
+  law.template store<V, lane_count<V>>(out, std::as_const(l));
+};
+
+/// @brief A bond law with linear springs that the Odeint adapter evaluates in total form
+/// (integrate/external/odeint.hpp): fn = -kn (d - d0) from the centre distance at bonding d0,
+/// and a shear force and a moment that change by -ks du_s and -k_theta d(theta_b - theta_a)
+/// from their stored values, with the law's constant stiffnesses. The law gives d0 and the
+/// stored shear force and moment of a state, and sets the latter two.
+template <class B>
+concept TotalFormBondLaw = BondLaw<B> &&
+    requires(const B& law, typename B::state_type& s, const typename B::state_type& cs, double v) {
+  { law.bonded_distance(cs) } -> std::same_as<double>;
+  { law.shear_force(cs) } -> std::same_as<double>;
+  { law.moment(cs) } -> std::same_as<double>;
+  law.set_shear_and_moment(s, v, v);
 };
 
 }  // namespace rockdem::bond

@@ -30,4 +30,21 @@ struct force {
   double m = 0;   ///< moment, N m/m
 };
 
+/// @brief The part of `kinematics` that a lane update reads (bond/concepts.hpp, LaneBondLaw),
+/// for T a number or a vector of numbers, one per bond.
+template <class T>
+struct lane_kinematics {
+  T distance;  ///< current centre distance d, m
+  T vs;        ///< shear velocity (eq 2, rate form), m/s
+  T dw;        ///< w_b - w_a, rad/s
+};
+
+/// @brief `force` on numbers or lanes: the whole load of one step.
+template <class T>
+struct lane_force {
+  T fn;  ///< normal force, N/m, positive in compression
+  T fs;  ///< shear force, N/m
+  T m;   ///< moment, N m/m
+};
+
 }  // namespace rockdem::bond

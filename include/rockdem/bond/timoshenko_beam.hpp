@@ -113,7 +113,8 @@ struct timoshenko_beam {
   }
 
   /// @brief The bond's numbers that one step reads (the constants widened to double), for T a
-  /// number or a vector of W numbers (the step's SIMD bond loop, sim/step.hpp).
+  /// number or a vector of W numbers: the lane interface (bond/concepts.hpp, LaneBondLaw) that
+  /// the step's SIMD bond loop runs (sim/bond_loop.inl).
   template <class T>
   struct lanes {
     T kn, diameter, d0, fs, m;
@@ -136,10 +137,10 @@ struct timoshenko_beam {
     std::memcpy(&l.m, m, sizeof m);
   }
   template <class T, std::size_t W>
-  static void store(state_type* const (&s)[W], const T& fs, const T& m) {
+  static void store(state_type* const (&s)[W], const lanes<T>& l) {
     for (std::size_t i = 0; i < W; ++i) {
-      s[i]->fs = fs[i];
-      s[i]->m = m[i];
+      s[i]->fs = lane_of(l.fs, i);
+      s[i]->m = lane_of(l.m, i);
     }
   }
 
@@ -164,6 +165,19 @@ struct timoshenko_beam {
     const T tau = shear_strength * D;
     broke = (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
   }
+  /// @brief Eq 1-3 on the lanes (springs), the load in f.
+  template <class T>
+  void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt, lane_force<T>& f) const {
+    springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, k.distance, k.vs, k.dw, dt, f.fn);
+    f.fs = l.fs;
+    f.m = l.m;
+  }
+  /// @brief Section 2.2 on the lanes (breaks): the paper's criteria do not read the moment.
+  template <class T, class Mask>
+  void fails_lanes(const lanes<T>& l, const lane_force<T>& f, Mask& broke) const {
+    breaks(l.diameter, f.fn, f.fs, broke);
+  }
+
   /// @brief One step of eq 1-3: the normal force from the total stretch, the shear force and the
   /// moment from this step's relative motion.
   force update(state_type& s, const kinematics& k, double dt) const {
@@ -172,9 +186,6 @@ struct timoshenko_beam {
     return {fn, s.fs, s.m};
   }
 
-  /// @brief Section 2.2: the bond breaks when the tensile stress reaches sigma_c (criterion 1) or
-  /// the shear stress reaches tau_c (criterion 2), with sigma = fn/D and tau = fs/D (eq 13-14,
-  /// spring forces only). The crack is classified by criteria 1-3; its energy is eq 15.
   /// @brief True when the bond breaks (section 2.2), compared as forces (sigma_c D, tau_c D) so
   /// that the intact case costs no division.
   bool fails(const state_type& s, const force& f) const {
@@ -183,6 +194,9 @@ struct timoshenko_beam {
     return broke;
   }
 
+  /// @brief Section 2.2: the bond breaks when the tensile stress reaches sigma_c (criterion 1) or
+  /// the shear stress reaches tau_c (criterion 2), with sigma = fn/D and tau = fs/D (eq 13-14,
+  /// spring forces only). The crack is classified by criteria 1-3; its energy is eq 15.
   std::optional<crack> check_failure(const state_type& s, const force& f) const {
     if (!fails(s, f)) [[likely]]
       return std::nullopt;
@@ -197,6 +211,17 @@ struct timoshenko_beam {
     return c;
   }
 
+  /// @brief The total form (bond/concepts.hpp, TotalFormBondLaw): the normal spring is already
+  /// total (fn = -kn (d - d0)), and the shear force and the moment are linear in their
+  /// increments with the constant stiffnesses above.
+  static double bonded_distance(const state_type& s) { return s.d0; }
+  static double shear_force(const state_type& s) { return s.fs; }
+  static double moment(const state_type& s) { return s.m; }
+  static void set_shear_and_moment(state_type& s, double fs, double m) {
+    s.fs = fs;
+    s.m = m;
+  }
+
   /// @brief Elastic energy stored in the three springs at centre distance d, J/m.
   double strain_energy(const state_type& s, double d) const {
     const double kn = normal_stiffness(s);
@@ -207,5 +232,7 @@ struct timoshenko_beam {
 };
 
 static_assert(BondLaw<timoshenko_beam>);
+static_assert(LaneBondLaw<timoshenko_beam, double>);
+static_assert(TotalFormBondLaw<timoshenko_beam>);
 
 }  // namespace rockdem::bond

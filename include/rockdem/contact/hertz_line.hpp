@@ -94,6 +94,30 @@ struct hertz_line {
     return energy(curve(s), s.tangential, delta);
   }
 
+  /// @brief The energy accounting of AuditedContactLaw: the incremental Coulomb spring's
+  /// (coulomb::work, coulomb::opening), with k_ss of the forces f0, f1.
+  double tangential_force(const state_type& s) const { return Friction::force(s.tangential); }
+  double wall_tangential_force(const wall_state_type& s) const {
+    return Friction::force(s.tangential);
+  }
+  tangential_energy tangential_work(const state_type& s0, const force& f0, const state_type& s1,
+                                    const force& f1, double vs, double dt) const {
+    return Friction::work(Friction::force(s0.tangential), f0.ks, Friction::force(s1.tangential),
+                          f1.ks, vs, dt);
+  }
+  tangential_energy wall_tangential_work(const wall_state_type& s0, const force& f0,
+                                         const wall_state_type& s1, const force& f1, double vs,
+                                         double dt) const {
+    return Friction::work(Friction::force(s0.tangential), f0.ks, Friction::force(s1.tangential),
+                          f1.ks, vs, dt);
+  }
+  double opening_energy(const state_type& s0, const force& f0) const {
+    return Friction::opening(Friction::force(s0.tangential), f0.ks);
+  }
+  double wall_opening_energy(const wall_state_type& s0, const force& f0) const {
+    return Friction::opening(Friction::force(s0.tangential), f0.ks);
+  }
+
 private:
   force evaluate(const hertz_line_curve& c, typename Friction::state& t, double delta, double vs,
                  double dt, double mu) const {
@@ -122,8 +146,8 @@ private:
   }
 };
 
-static_assert(ContactLaw<hertz_line<coulomb>>);
-static_assert(ContactLaw<hertz_line<frictionless>>);
+static_assert(AuditedContactLaw<hertz_line<coulomb>>);
+static_assert(AuditedContactLaw<hertz_line<frictionless>>);
 static_assert(sizeof(hertz_line<frictionless>::state_type) == sizeof(double));
 
 }  // namespace rockdem::contact

@@ -60,6 +60,27 @@ struct linear_spring {
     return strain_energy(s, delta);
   }
 
+  /// @brief The energy accounting of AuditedContactLaw: the incremental Coulomb spring's
+  /// (coulomb::work, coulomb::opening). Walls use the same rule.
+  double tangential_force(const state_type& s) const { return Friction::force(s.tangential); }
+  double wall_tangential_force(const state_type& s) const { return tangential_force(s); }
+  tangential_energy tangential_work(const state_type& s0, const force& f0, const state_type& s1,
+                                    const force& f1, double vs, double dt) const {
+    return Friction::work(Friction::force(s0.tangential), f0.ks, Friction::force(s1.tangential),
+                          f1.ks, vs, dt);
+  }
+  tangential_energy wall_tangential_work(const state_type& s0, const force& f0,
+                                         const state_type& s1, const force& f1, double vs,
+                                         double dt) const {
+    return tangential_work(s0, f0, s1, f1, vs, dt);
+  }
+  double opening_energy(const state_type& s0, const force& f0) const {
+    return Friction::opening(Friction::force(s0.tangential), f0.ks);
+  }
+  double wall_opening_energy(const state_type& s0, const force& f0) const {
+    return opening_energy(s0, f0);
+  }
+
 private:
   force evaluate(state_type& s, double delta, double vs, double dt, double mu) const {
     if (!(delta > 0)) {
@@ -75,7 +96,7 @@ private:
   }
 };
 
-static_assert(ContactLaw<linear_spring<coulomb>>);
-static_assert(ContactLaw<linear_spring<frictionless>>);
+static_assert(AuditedContactLaw<linear_spring<coulomb>>);
+static_assert(AuditedContactLaw<linear_spring<frictionless>>);
 
 }  // namespace rockdem::contact

@@ -25,9 +25,21 @@ struct none {
   double wall_tangent_stiffness(const state_type&, double) const { return 0; }
   double strain_energy(const state_type&, double) const { return 0; }
   double wall_strain_energy(const state_type&, double) const { return 0; }
+  double tangential_force(const state_type&) const { return 0; }
+  double wall_tangential_force(const state_type&) const { return 0; }
+  tangential_energy tangential_work(const state_type&, const force&, const state_type&,
+                                    const force&, double, double) const {
+    return {};
+  }
+  tangential_energy wall_tangential_work(const state_type&, const force&, const state_type&,
+                                         const force&, double, double) const {
+    return {};
+  }
+  double opening_energy(const state_type&, const force&) const { return 0; }
+  double wall_opening_energy(const state_type&, const force&) const { return 0; }
 };
 
-static_assert(ContactLaw<none>);
+static_assert(AuditedContactLaw<none>);
 static_assert(!ContactLaw<int>);
 
 }  // namespace rockdem::contact

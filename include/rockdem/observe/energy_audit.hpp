@@ -13,9 +13,10 @@
 ///   W(n) + E(s) + C(n) + S(n) = U(n) + K(n) + D(n) + F(n) + R(n) + residual(n),
 ///
 /// s the level the audit started at, E(s) = U(s) + K(s), and
-/// - U: strain energy at x(n): bonds 1/2 fn^2/kn + 1/2 fs^2/ks + 1/2 m^2/ktheta; Hertz contacts
-///   (disk-disk and on the platens) the integral of P d delta of delta = alpha P (beta - gamma
-///   ln P), eq 16-19, which is P delta - alpha (beta P^2/2 - gamma (P^2 ln P/2 - P^2/4)), plus
+/// - U: strain energy at x(n): bonds 1/2 fn^2/kn + 1/2 fs^2/ks + 1/2 m^2/ktheta; contacts
+///   (disk-disk and on the platens) the contact law's `strain_energy` and `wall_strain_energy`.
+///   For the Hertz law that is the integral of P d delta of delta = alpha P (beta - gamma ln P),
+///   eq 16-19, which is P delta - alpha (beta P^2/2 - gamma (P^2 ln P/2 - P^2/4)), plus
 ///   fs^2 / (2 k_ss) of the tangential spring;
 /// - K = sum 1/2 m v(n-1/2).v(n+1/2) + 1/2 I w(n-1/2) w(n+1/2): with it, leapfrog gives
 ///   K(n) - K(n-1) = 1/2 (F(n-1) + F(n)) . (x(n) - x(n-1)) exactly for every force, the
@@ -28,28 +29,37 @@
 ///   (integrate/leapfrog.hpp, docs/laws.md) takes a particle's own part at 2 v(n+1/2) -
 ///   v(n-1/2) and the other particle's at v(n-1/2); explicit dashpots take v(n-1/2); a platen
 ///   dashpot's relative displacement includes the platen's motion;
-/// - F: friction (eq 24): the trial force fs* = fs(n-1) - k_ss vs dt is capped at mu fn; the slip
-///   (fs* - fs(n)) / k_ss at the mean force 1/2 (fs(n-1) + fs(n)) is dissipated (the trapezoidal
-///   form), and so is the tangential energy of a contact that opens;
+/// - F: friction: the contact law's own accounting (contact::AuditedContactLaw), the
+///   `dissipated` part of its `tangential_work` from the pair's state and no-slip force at levels
+///   n-1 and n and the step's slip rate vs, plus its `opening_energy` for a contact that opens.
+///   For the shipped laws' incremental Coulomb spring (eq 24, contact::coulomb::work) the trial
+///   force fs* = fs(n-1) - k_ss vs dt is capped at mu fn; the slip (fs* - fs(n)) / k_ss at the
+///   mean force 1/2 (fs(n-1) + fs(n)) is dissipated (the trapezoidal form), and a contact that
+///   opens loses its spring's energy fs^2 / (2 k_ss);
 /// - R: for every bond that broke, the strain energy it held at its breaking level (the crack
 ///   log's eq 15 energy plus the rotational spring's 1/2 m^2/ktheta, which eq 15 leaves out)
 ///   plus the trapezoid's share of its last force, half its work over the breaking step;
 /// - C: a bond broken in compression leaves its pair overlapping, and the Hertz contact that
 ///   replaces it starts loaded: that energy (with the trapezoid's share of the contact's first
-///   force) appears without work. It is computed from the contact, not inferred. The engine
-///   computes such a contact from the step after the breakage on;
-/// - S: the incremental tangential spring's stiffness k_ss = s P / delta (eq 20) follows the
-///   normal force, so its energy fs^2 / (2 k_ss) changes by fs^2/2 (1/k_ss(n) - 1/k_ss(n-1))
-///   at a fixed force: energy the law itself creates or destroys, booked here.
+///   force) appears without work. It is computed from the contact, not inferred: the law's
+///   `strain_energy` of the pair's rest state (`reset`). The engine computes such a contact from
+///   the step after the breakage on;
+/// - S: the `created` part of the contact law's `tangential_work`: energy the law itself creates
+///   or destroys. The shipped laws' incremental spring (contact::coulomb::work) has the stiffness
+///   k_ss = s P / delta (eq 20), which follows the normal force, so its energy fs^2 / (2 k_ss)
+///   changes by fs^2/2 (1/k_ss(n) - 1/k_ss(n-1)) at a fixed force.
 ///
 /// Rollback: a controller that restores an earlier state (control/rollback.hpp) must call the
 /// audit again before stepping on (lab/observed.hpp does): it sees the step number go back and
 /// rewinds its sums to that level (kept for `max_rewind` levels). Only the public state is read
-/// (sim.st, sim.law, sim.dt). Local (Cundall) damping and rigidly driven particles are not
-/// audited. Cost: about 55% of a step of the paper's model (one more pass over bonds and
-/// contacts, and a copy of the particles' positions and velocities).
+/// (sim.st, sim.law, sim.dt), and of a contact law only the members its concepts name
+/// (contact::ContactLaw, and contact::AuditedContactLaw, required where the law has a tangential
+/// force: without it the audit does not compile). Local (Cundall) damping and rigidly driven
+/// particles are not audited. Cost: about 55% of a step of the paper's model (one more pass over
+/// bonds and contacts, and a copy of the particles' positions and velocities).
 
 #include "rockdem/bond/kinematics.hpp"
+#include "rockdem/contact/concepts.hpp"
 #include "rockdem/core/error.hpp"
 #include "rockdem/damping/critical_viscous.hpp"
 #include "rockdem/neighbor/pairs.hpp"
@@ -113,6 +123,15 @@ class energy_audit {
   static_assert(!M::damper::local, "energy_audit: local (Cundall) damping is not audited");
   static_assert(!M::has_bonds || M::log_type::enabled,
                 "energy_audit: the broken bonds are read from the crack log (observe::crack_log)");
+  static_assert(
+      !M::tangential || contact::AuditedContactLaw<typename M::contact_law>,
+      "energy_audit: the contact law has a tangential force (uses_rotation) but no energy "
+      "accounting of its own; contact::AuditedContactLaw (contact/concepts.hpp) asks for "
+      "tangential_force, tangential_work and opening_energy, each with its wall_ twin");
+  /// The contacts' friction and stiffness-change terms come from the law (false only where the
+  /// static_assert above has already failed: it stays the one error).
+  static constexpr bool accounted =
+      M::tangential && contact::AuditedContactLaw<typename M::contact_law>;
 
 public:
   /// @brief Start at the state as it stands; every `record_every` levels a balance is recorded
@@ -188,12 +207,16 @@ private:
     std::uint64_t key;
     bond_state s;
   };
-  /// A contact's tangential force and stiffness at the previous level, keyed like the engine's
-  /// sorted lists.
-  struct tangential_prev {
+  /// A contact at the previous level, keyed like the engine's sorted lists: its state and the
+  /// law's force there with no slip (what the law's tangential_work and opening_energy take).
+  template <class S>
+  struct contact_prev {
     std::uint64_t key;
-    double fs, ks;
+    S s;
+    contact::force f;
   };
+  using pair_prev = contact_prev<typename M::contact_law::state_type>;
+  using wall_prev = contact_prev<typename M::contact_law::wall_state_type>;
 
   std::uint64_t every_, max_rewind_;
   std::uint64_t start_step_ = 0;  ///< st.step when the audit began: the first level booked
@@ -210,13 +233,15 @@ private:
   std::vector<vec2> wall_, wall_before_;
   // Bonds and contacts at capture (their level n-1 histories).
   std::vector<bond_prev> bond_prev_;
-  std::vector<tangential_prev> contact_prev_, wall_prev_;
+  std::vector<pair_prev> contact_prev_;
+  std::vector<wall_prev> wall_prev_;
   std::deque<sums> history_;        ///< the sums after each level, for rewinds
   std::deque<vec2> history_walls_;  ///< the platen points of each level in history_
   std::vector<energy_balance> points_;
   // Scratch reused every step.
   std::vector<bond_prev> next_bond_;
-  std::vector<tangential_prev> next_contact_, next_wall_;
+  std::vector<pair_prev> next_contact_;
+  std::vector<wall_prev> next_wall_;
   std::vector<std::uint64_t> broke_;  ///< keys of the bonds broken in the step, sorted
 
   static double omega_of(const std::vector<double>& w, std::size_t i) {
@@ -287,35 +312,33 @@ private:
     wall_prev_.clear();
     if constexpr (M::has_contacts) {
       const auto& law = sim.law.contact;
-      // k_ss(n-1) at x(n-1) = x(n) - dt v(n-1/2), p(n-1).
+      // The law's force with no slip at x(n-1) = x(n) - dt v(n-1/2), p(n-1).
       for (const auto& c : st.contacts) {
         const std::uint64_t key = neighbor::pair_key(c.a, c.b);
         if (broke_now(key)) continue;
-        double fs = 0, ks = 0;
+        contact::force f;
         if constexpr (M::tangential) {
-          fs = c.s.tangential.fs;
           const vec2 xa = p.x[c.a] - sim.dt * p.v[c.a], xb = p.x[c.b] - sim.dt * p.v[c.b];
           const double delta = p.r[c.a] + p.r[c.b] - (xb - xa).norm();
           if (delta > 0) {
             auto s = c.s;
-            ks = law.update(s, delta, 0.0, 0.0).ks;
+            f = law.update(s, delta, 0.0, 0.0);
           }
         }
-        contact_prev_.push_back({key, fs, ks});
+        contact_prev_.push_back({key, c.s, f});
       }
       for (const auto& c : st.wall_contacts) {
-        double fs = 0, ks = 0;
+        contact::force f;
         if constexpr (M::tangential) {
-          fs = c.s.tangential.fs;
           boundary::platen w = st.walls[c.wall];
           w.point = wall_before_[c.wall];
           const double delta = p.r[c.p] - w.distance(p.x[c.p] - sim.dt * p.v[c.p]);
           if (delta > 0) {
             auto s = c.s;
-            ks = law.update_wall(s, w, delta, 0.0, 0.0).ks;
+            f = law.update_wall(s, w, delta, 0.0, 0.0);
           }
         }
-        wall_prev_.push_back({neighbor::pair_key(c.wall, c.p), fs, ks});
+        wall_prev_.push_back({neighbor::pair_key(c.wall, c.p), c.s, f});
       }
     }
     broke_.clear();
@@ -460,14 +483,17 @@ private:
         if (broke_now(key)) continue;  // replaces a bond broken in this step: acts from the next
         while (q < contact_prev_.size() && contact_prev_[q].key < key) ++q;
         const bool known = q < contact_prev_.size() && contact_prev_[q].key == key;
-        const double fs0 = known ? contact_prev_[q].fs : 0.0;
-        const double ks0 = known ? contact_prev_[q].ks : 0.0;
+        auto rest = c.s;  // the rest state: a new pair's previous level, an open pair's next
+        law.reset(rest);
+        const auto& s0 = known ? contact_prev_[q].s : rest;
+        const contact::force f0 = known ? contact_prev_[q].f : contact::force{};
         const vec2 dx = x[b] - x[a];
         const double d2 = dx.squaredNorm();
         const double reach = p.r[a] + p.r[b];
         if (d2 >= reach * reach) {
-          if (fs0 != 0 && ks0 > 0) friction += fs0 * fs0 / (2.0 * ks0);  // opened
-          next_contact_.push_back({key, 0.0, 0.0});
+          if constexpr (accounted)
+            if (known) friction += law.opening_energy(s0, f0);  // opened
+          next_contact_.push_back({key, rest, {}});
           continue;
         }
         const double d = std::sqrt(d2);
@@ -479,20 +505,16 @@ private:
         if (record) strain_contacts += law.strain_energy(c.s, delta);
         if (!known) {
           // First level of a pair that is already loaded: its normal energy and the
-          // trapezoid's share of its first force (the tangential spring starts from zero).
-          auto fresh = c.s;
-          law.reset(fresh);
-          formation += law.strain_energy(fresh, delta) + 0.5 * dt * f.fn * n.dot(u[b] - u[a]);
+          // trapezoid's share of its first force (the tangential spring starts from rest).
+          formation += law.strain_energy(rest, delta) + 0.5 * dt * f.fn * n.dot(u[b] - u[a]);
         }
-        double fs1 = 0;
-        if constexpr (M::tangential) {
-          fs1 = c.s.tangential.fs;
+        if constexpr (accounted) {
           const double vs = (u[b] - u[a]).dot(t) - la * w0(a) - lb * w0(b);
-          const double trial = fs0 - f.ks * vs * dt;
-          friction += 0.5 * (fs0 + fs1) * (trial - fs1) / f.ks;
-          if (ks0 > 0) stiffness += 0.5 * fs0 * fs0 * (1.0 / f.ks - 1.0 / ks0);
+          const contact::tangential_energy e = law.tangential_work(s0, f0, c.s, f, vs, dt);
+          friction += e.dissipated;
+          stiffness += e.created;
         }
-        next_contact_.push_back({key, fs1, f.ks});
+        next_contact_.push_back({key, c.s, f});
         if constexpr (M::damper::viscous) {
           const auto& dmp = sim.law.damper;
           const double mij = damping::pair_mass(p.mass(a), p.mass(b));
@@ -511,14 +533,17 @@ private:
         const std::uint64_t key = neighbor::pair_key(c.wall, i);
         while (q < wall_prev_.size() && wall_prev_[q].key < key) ++q;
         const bool known = q < wall_prev_.size() && wall_prev_[q].key == key;
-        const double fs0 = known ? wall_prev_[q].fs : 0.0;
-        const double ks0 = known ? wall_prev_[q].ks : 0.0;
+        auto rest = c.s;
+        law.reset_wall(rest);
+        const auto& s0 = known ? wall_prev_[q].s : rest;
+        const contact::force f0 = known ? wall_prev_[q].f : contact::force{};
         boundary::platen wall = st.walls[c.wall];  // velocity: the one of this step
         wall.point = wall_[c.wall];                // p(n)
         const double delta = p.r[i] - wall.distance(x[i]);
         if (!(delta > 0)) {
-          if (fs0 != 0 && ks0 > 0) friction += fs0 * fs0 / (2.0 * ks0);
-          next_wall_.push_back({key, 0.0, 0.0});
+          if constexpr (accounted)
+            if (known) friction += law.wall_opening_energy(s0, f0);
+          next_wall_.push_back({key, rest, {}});
           continue;
         }
         const vec2 n = wall.normal, t = perp(n);
@@ -529,20 +554,17 @@ private:
         // The platen's displacements over the centred step and the last half step.
         const vec2 pc = 0.5 * (st.walls[c.wall].point - wall_before_[c.wall]);
         const vec2 ph = 0.5 * (wall_[c.wall] - wall_before_[c.wall]);
-        if (!known) {
-          auto fresh = c.s;
-          law.reset_wall(fresh);
-          formation += law.wall_strain_energy(fresh, delta) + f.fn * n.dot(0.5 * dt * u[i] - ph);
-        }
+        if (!known)
+          formation += law.wall_strain_energy(rest, delta) + f.fn * n.dot(0.5 * dt * u[i] - ph);
         double fs1 = 0;
-        if constexpr (M::tangential) {
-          fs1 = c.s.tangential.fs;
+        if constexpr (accounted) {
+          fs1 = law.wall_tangential_force(c.s);
           const double vs = (u[i] - wall.velocity).dot(t) - l * w0(i);
-          const double trial = fs0 - f.ks * vs * dt;
-          friction += 0.5 * (fs0 + fs1) * (trial - fs1) / f.ks;
-          if (ks0 > 0) stiffness += 0.5 * fs0 * fs0 * (1.0 / f.ks - 1.0 / ks0);
+          const contact::tangential_energy e = law.wall_tangential_work(s0, f0, c.s, f, vs, dt);
+          friction += e.dissipated;
+          stiffness += e.created;
         }
-        next_wall_.push_back({key, fs1, f.ks});
+        next_wall_.push_back({key, c.s, f});
         vec2 felt = f.fn * n + fs1 * t;  // the springs on the particle
         if constexpr (M::damper::viscous) {
           const auto& dmp = sim.law.damper;

@@ -84,14 +84,6 @@ using bond_mask = decltype(bond_vec{} <= bond_vec{});
 #endif
 }
 
-/// @brief A law whose step the SIMD group can run: eq 1-3 and the criteria on lanes.
-template <class Law>
-concept lane_law = requires(const Law& law, bond_vec v) {
-  Law::template gather<bond_vec, bond_lanes>;
-  law.template springs<bond_vec>(v, v, v, v, v, v, v, v, 0.0, v);
-  law.template breaks<bond_vec>(v, v, v, std::declval<bond_mask&>());
-};
-
 /// @brief Add the W bonds' terms to their particles in list order, one load at a time: a force
 /// as a pair of doubles, a damping block as four floats and two (b's with xw and yw negated,
 /// which is exact). The pairs and blocks are sorted out of the lanes by shuffles (a transpose).
@@ -205,9 +197,10 @@ template <bool Rot, bool Implicit>
   }
 }
 
-/// @brief The W = bond_lanes bonds g[0..W) at once. Returns false, having changed nothing, when
-/// one of them is deferred (b >= limit) or breaks: the caller then takes them one at a time.
-/// The loads are added bond by bond in list order, as the scalar loop adds them.
+/// @brief The W = bond_lanes bonds g[0..W) at once, through the law's lane interface
+/// (bond::LaneBondLaw) only. Returns false, having changed nothing, when one of them is deferred
+/// (b >= limit) or breaks: the caller then takes them one at a time. The loads are added bond by
+/// bond in list order, as the scalar loop adds them.
 template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
 [[gnu::always_inline]] inline bool bond_group(const Law& law, Rec* __restrict g,
                                               const std::size_t limit, const vec2* __restrict x,
@@ -246,14 +239,15 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
   typename Law::state_type* s[W];
   for (std::size_t i = 0; i < W; ++i) s[i] = &g[i].s;
   typename Law::template lanes<T> l;
-  Law::template gather<T, W>(s, l);
-  T fn;
-  law.template springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, d, vs, dw, dt, fn);
+  law.template gather<T, W>(s, l);
+  const bond::lane_kinematics<T> k{d, vs, dw};
+  bond::lane_force<T> fr;
+  law.template update_lanes<T>(l, k, dt, fr);
   bond_mask broke;
-  law.template breaks<T>(l.diameter, fn, l.fs, broke);
+  law.template fails_lanes<T>(std::as_const(l), std::as_const(fr), broke);
   if (any_lane(broke)) [[unlikely]]
     return false;
-  Law::template store<T, W>(s, l.fs, l.m);
+  law.template store<T, W>(s, std::as_const(l));
   // The scatter reads the indices again from the records. Kept from the gathers, they and their
   // scaled copies are spilled to the stack and read back; the empty asm makes the compiler
   // forget that it has them (2% of the paper's step on one thread, the same bits).
@@ -267,16 +261,17 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
   if constexpr (Viscous)
     for (std::size_t i = 0; i < W; ++i) cn[i] = g[i].c.cn, cs[i] = g[i].c.cs;
   bond_terms<T> o;
-  bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fn, l.fs, l.m, cn, cs, o);
+  bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fr.fn, fr.fs, fr.m, cn, cs, o);
   scatter_group<Rot, Implicit>(o, a, b, f, tq, blk);
   return true;
 }
 #endif
 
 /// @brief The hot loop of the bond pass over bonds [q, last): eq 1-3, the loads and dashpots
-/// (eq 6-8) of every intact bond, in SIMD groups (bond_group) where the law allows. It returns
-/// at the first bond that is deferred (b >= limit) or that breaks (whose springs are updated,
-/// its loads not added, its event filled), or at `last`. A free function with
+/// (eq 6-8) of every intact bond, in SIMD groups (bond_group) where the law has the lane
+/// interface (bond::LaneBondLaw). It returns at the first bond that is deferred (b >= limit) or
+/// that breaks (whose springs are updated, its loads not added, its event filled with the
+/// law's crack), or at `last`. A free function with
 /// restrict-qualified parameters and the law by value, so that the compiler keeps the law's
 /// constants and the bond's kinematics in registers across the stores.
 template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
@@ -288,7 +283,7 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
                                    const double dt, bond_event* __restrict ev) {
   while (q < last) {
 #if defined(__GNUC__)
-    if constexpr (lane_law<Law>) {
+    if constexpr (bond::LaneBondLaw<Law, bond_vec>) {
       if (q + bond_lanes <= last &&
           bond_group<Rot, Viscous, Implicit>(law, bonds + q, limit, x, v, om, f, tq, blk, dt)) {
         q += bond_lanes;
@@ -314,13 +309,11 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
     const double ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
     const bond::kinematics k{vec2(nx, ny), d, nb - na, tb - ta - h * (wa + wb), wb - wa};
     const bond::force fr = law.update(bd.s, k, dt);
-    bool broke;
-    if constexpr (requires { law.fails(bd.s, fr); })
-      broke = law.fails(bd.s, fr);  // the cheap test; the crack is built only when it breaks
-    else
-      broke = law.check_failure(bd.s, fr).has_value();
-    if (broke) [[unlikely]] {
-      *ev = {d, nx, ny, fr};
+    // The one breakage test of the contract (bond::BondLaw): the bond breaks exactly when it
+    // gives a crack, and that crack is the one recorded.
+    std::optional<bond::crack> c = law.check_failure(std::as_const(bd.s), fr);
+    if (c) [[unlikely]] {
+      *ev = {d, nx, ny, fr, *c};
       return q;
     }
     double cn = 0, cs = 0;

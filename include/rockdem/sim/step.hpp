@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -252,10 +253,12 @@ bool needs_rebuild(simulation<M>& sim) {
 namespace detail {
 
 /// @brief What the bond loop stopped at: a bond that is deferred or that breaks (with its
-/// kinematics and spring forces, so that the crack is built without recomputing them).
+/// kinematics, spring forces and the crack the law's check_failure gave, to which the pass adds
+/// time, step, place and particles).
 struct bond_event {
   double d = 0, nx = 0, ny = 0;
   bond::force fr;
+  bond::crack c;
 };
 
 /// @brief A bond's loads on its two particles and, with implicit dashpots, its block c g g^T
@@ -418,13 +421,13 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
         deferred.push_back(q);
         continue;
       }
-      auto c = law.check_failure(bd.s, ev.fr);
-      c->time = st.time;
-      c->step = st.step;
-      c->position = p.x[bd.a] + (0.5 * ev.d) * vec2(ev.nx, ev.ny);
-      c->a = bd.a;
-      c->b = bd.b;
-      cracks.push_back(*c);
+      bond::crack c = ev.c;
+      c.time = st.time;
+      c.step = st.step;
+      c.position = p.x[bd.a] + (0.5 * ev.d) * vec2(ev.nx, ev.ny);
+      c.a = bd.a;
+      c.b = bd.b;
+      cracks.push_back(c);
       bd.b = bd.a;  // mark: a bond with a == b is dropped after the pass
     }
   }
