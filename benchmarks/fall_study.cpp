@@ -41,11 +41,12 @@ using namespace rockdem;
 struct parameters {
   lab::paper_parameters model;
   std::string mode = "hold";
-  lab::loading_options loading;   // --mode control: the run; hold: platen_velocity, record_every
-  double platen_velocity = 0.05;  // m/s, axial control up to the hold
-  double hold_fraction = 0.975;   // hold once the stress is below this x peak after the peak
-  double hold_velocity = 0;       // m/s, the platen's speed from there on (< 0: backing off)
-  double end_fraction = 0.48;     // stop holding once the stress is below this x peak
+  std::string switch_to = "radial";  // --mode switch: the control from the hold on
+  lab::loading_options loading;      // --mode control: the run; hold: platen_velocity, record_every
+  double platen_velocity = 0.05;     // m/s, axial control up to the hold
+  double hold_fraction = 0.975;      // hold once the stress is below this x peak after the peak
+  double hold_velocity = 0;          // m/s, the platen's speed from there on (< 0: backing off)
+  double end_fraction = 0.48;        // stop holding once the stress is below this x peak
   std::int64_t record_every = 50;
   std::int64_t max_hold_steps = 400'000;
   std::string curve;  // empty: not written
@@ -74,7 +75,10 @@ io::options make_options(parameters& p) {
       .choice("mode", p.mode, {"hold", "control", "switch"},
               "hold: the platen held still after the peak; control: one paper_ucs run with "
               "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it; "
-              "switch: the radial control (rollback, --loading_* options) from the hold on");
+              "switch: the control --switch_to from the hold on");
+  o.choice("switch_to", p.switch_to, {"radial", "ae"},
+           "--mode switch: radial (the rollback, --loading_* options) or ae (the AE-energy servo "
+           "of paper_ucs --control ae at --loading_ae_rate)");
   o.real("loading_radial_strain_rate", p.loading.radial_strain_rate, 0, 1e3,
          "--mode control: target radial strain rate, 1/s", true)
       .integer("loading_interval", p.loading.interval, 0, 100'000'000,
@@ -85,7 +89,9 @@ io::options make_options(parameters& p) {
       .real("loading_max_advance_velocity", p.loading.max_advance_velocity, 0, 1000,
             "--mode control: advance limit, m/s (0: paper_ucs's rule)")
       .integer("loading_record_every", p.loading.record_every, 1, 100'000'000,
-               "--mode control: steps between curve points");
+               "--mode control: steps between curve points")
+      .real("loading_ae_rate", p.loading.ae_rate, 0, 1e6,
+            "--mode switch --switch_to ae: target AE energy rate, J/m/s", true);
   return o;
 }
 
@@ -152,6 +158,30 @@ int run(const parameters& p) {
     throw std::runtime_error("the second pass does not repeat the first");
   const auto n = static_cast<std::uint64_t>(p.record_every);
   std::uint64_t hold_steps = 0;
+  if (p.mode == "switch" && p.switch_to == "ae") {
+    // paper_ucs's AE servo (lab/paper_ucs.hpp): kp = H / (g tau), ti = 4 tau, g = 4e4 J/m.
+    control::servo<control::ae_energy> c;
+    c.rate = p.loading.ae_rate;
+    c.kp = so.height / (4e4 * p.loading.servo_time);
+    c.ti = 4 * p.loading.servo_time;
+    c.interval = 50;
+    c.max_velocity = p.loading.max_velocity;
+    c.start(sim, rig);
+    while (rig.curve.back().axial_stress >= p.end_fraction * peak &&
+           sim.st.step - held.step < static_cast<std::uint64_t>(p.max_hold_steps))
+      c.advance(sim, rig);
+    const measure::post_peak_fall f = measure::describe_fall(rig.curve, {}, rig.interval_log);
+    std::printf(
+        "seed=%lld peak_MPa=%.3f hold_stress_pct=%.2f steps_run=%llu end_stress_pct=%.2f "
+        "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
+        "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f behaviour=%s\n",
+        static_cast<long long>(p.model.seed), peak / 1e6, 100 * held.axial_stress / peak,
+        static_cast<unsigned long long>(sim.st.step - held.step),
+        100 * rig.curve.back().axial_stress / peak, f.points, f.intervals,
+        f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat,
+        measure::to_string(measure::classify(f, {})));
+    return 0;
+  }
   if (p.mode == "switch") {
     // The paper's control from the hold on, its target rate counted from there.
     control::rollback<> c = lab::radial_rollback(p.loading, p.model, so.height, sim.dt);

@@ -223,10 +223,13 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   j["behaviour"] = measure::to_string(res.behaviour);
   // What the verdict was read from (measure::describe_fall): the fall from 95% to 50% of the peak.
   j["fall_points"] = res.fall.points;
-  if (res.fall.intervals_logged)
+  if (res.fall.intervals_logged) {
     j["fall_control_intervals"] = res.fall.intervals;
-  else
+    j["fall_control_intervals_out_of_tolerance"] = res.fall.intervals_out_of_tolerance;
+  } else {
     j["fall_control_intervals"] = nullptr;
+    j["fall_control_intervals_out_of_tolerance"] = nullptr;
+  }
   j["fall_axial_strain_retreat"] = res.fall.retreat;
   j["fall_max_rise"] = res.fall.max_rise;
   j["fall_max_drop"] = res.fall.max_drop;

@@ -229,6 +229,24 @@ TEST_CASE("servo<radial_strain> holds the radial strain on its ramp before the p
   CHECK(r.fraction() >= 0.85);
   CHECK(r.median <= 0.02);
   CHECK(r.max_abs <= 0.25 * y_peak);
+  // Every interval is logged with its end error relative to max(|y*|, rate T), flagged when that
+  // is beyond the tolerance (control::log_interval, read by measure::classify).
+  REQUIRE(t.rig.interval_log.size() == t.rig.intervals);
+  std::size_t off = 0;
+  for (std::size_t k = 0; k < t.rig.interval_log.size(); ++k) {
+    const auto& e = t.rig.interval_log[k];
+    CHECK(e.end_step == (k + 1) * c.interval);
+    CHECK((e.out_of_tolerance == 1) == (e.error > c.tolerance));
+    off += e.out_of_tolerance;
+  }
+  const auto& last = t.rig.interval_log.back();
+  const double goal = c.target(t.sim.st.time);
+  CHECK(last.error == doctest::Approx(std::abs(-t.rig.radial_strain(t.sim) - goal) /
+                                      std::max(std::abs(goal), rate * c.interval * t.sim.dt))
+                          .epsilon(1e-12));
+  MESSAGE("radial servo: " << off << " of " << t.rig.interval_log.size()
+                           << " intervals off their ramp by more than " << 100 * c.tolerance
+                           << "%");
 }
 
 TEST_CASE("servo<okubo> holds axial strain - alpha stress / E on its ramp before the peak") {

@@ -177,14 +177,6 @@ private:
 
   std::uint64_t current_ = 0;  ///< length of the next interval, steps (0: `interval`)
 
-  /// Log an accepted interval in the rig's interval_log, where the rig has one (lab::rig).
-  template <class Sim, class Rig>
-  static void log_interval(const Sim& s, Rig& r, double error, bool out_of_tolerance) {
-    if constexpr (requires { r.interval_log.push_back(measure::control_interval{}); })
-      r.interval_log.push_back(
-          measure::control_interval{s.st.step, error, out_of_tolerance ? 1u : 0u});
-  }
-
   template <class Sim, class Rig>
   bool try_interval(Sim& s, Rig& r, std::uint64_t steps, bool take_best) {
     const auto saved = snapshot(s);

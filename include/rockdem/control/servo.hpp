@@ -26,6 +26,10 @@ struct servo {
   double ti = 1e-3;             ///< integral time, s
   double max_velocity = 0.5;    ///< m/s
   std::uint64_t interval = 50;  ///< steps between speed updates
+  /// @brief Relative end error |y - y*| / max(|y*|, rate T) of an interval (T its length) beyond
+  /// which it is logged as out of tolerance (control::log_interval, measure::classify). The
+  /// servo does not act on it: it only says whether the feedback was on its ramp.
+  double tolerance = 0.05;
 
   double y0 = 0, t0 = 0, integral = 0;
   double max_error = 0;  ///< largest |e| seen, units of y
@@ -36,6 +40,7 @@ struct servo {
     require_positive("servo_integral_time", ti);
     require_positive("servo_max_velocity", max_velocity);
     if (interval == 0) throw parameter_error("servo interval = 0 steps; allowed range [1, inf)");
+    require_positive("servo_tolerance", tolerance);
   }
   double target(double t) const { return y0 + rate * (t - t0); }
 
@@ -59,6 +64,9 @@ struct servo {
     r.set_platen_velocity(s, v);
     r.advance(s, interval);
     ++r.intervals;
+    const double goal = target(s.st.time);
+    const double miss = std::abs(feedback(s, r) - goal) / std::max(std::abs(goal), rate * dt);
+    log_interval(s, r, miss, miss > tolerance);
   }
 
   /// @brief The fields that change during a run, for checkpoints (`describe(ar, c)`,

@@ -72,7 +72,10 @@ struct loading_options {
                  "of 1000 and four P-wave transits of the specimen height, sqrt(E_p / density)); "
                  "axial control: steps between control calls (0: 1000); the servos revise "
                  "every 50 steps")
-        .real("tolerance", tolerance, 0, 1, "rollback tolerance on the radial strain", true)
+        .real("tolerance", tolerance, 0, 1,
+              "rollback tolerance on the radial strain; for the servos, the band outside which "
+              "an interval is logged as off its ramp (measure::classify)",
+              true)
         .real("max_velocity", max_velocity, 0, 1000, "platen speed limit, m/s", true)
         .real("max_advance_velocity", max_advance_velocity, 0, 1000,
               "radial control (rollback): platen speed limit when compressing, m/s (0: five "
@@ -458,6 +461,7 @@ ucs_outcome run_paper_ucs(const paper_parameters& p, const loading_options& l, b
         c.ti = 4 * l.servo_time;
         c.interval = out.interval = 50;
         c.max_velocity = l.max_velocity;
+        c.tolerance = l.tolerance;
         out.why = drive(c);
         out.tracking_error = c.max_error;
       };
