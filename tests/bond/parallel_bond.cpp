@@ -285,45 +285,57 @@ static_assert(rockdem::bond::LaneBondLaw<parallel_bond, v4>);
 static_assert(rockdem::bond::LaneBondLaw<timoshenko_beam, v4>);
 static_assert(!rockdem::bond::LaneBondLaw<rockdem::bond::none, v4>);
 
-// One step of four bonds through the lane interface, on a vector of 4 doubles, with the numbers
-// in and out as arrays (vectors built whole from memory: GCC 12 fails on some lane-by-lane
-// writes of a 32-byte vector in a build without AVX).
+// The lanes compared here: 4 doubles where the build has AVX, else 2 (SSE2, native on x86-64).
+// A 32-byte vector in a build without AVX is emulated, and GCC 12 fails on it (an internal
+// compiler error under the sanitizers); the engine runs its 4-lane groups only in its AVX2 copy,
+// which tests/sim/threads.cpp and the lattice test below hold to the 2-lane copy's bits.
+#if defined(__AVX__)
+constexpr std::size_t W = 4;
+#else
+constexpr std::size_t W = 2;
+#endif
+using vw = double __attribute__((vector_size(W * sizeof(double))));
+static_assert(rockdem::bond::LaneBondLaw<parallel_bond, vw>);
+
+// One step of W bonds through the lane interface, with the numbers in and out as arrays
+// (vectors built whole from memory, not lane by lane).
 template <class Law>
-[[gnu::noinline]] void lane_step(const Law& law, typename Law::state_type* const (&s)[4],
-                                 const double (&d)[4], const double (&vs)[4], const double (&dw)[4],
-                                 double dt, double (&fn)[4], double (&fs)[4], double (&m)[4],
-                                 bool (&broke)[4]) {
-  rockdem::bond::lane_kinematics<v4> k;
+[[gnu::noinline]] void lane_step(const Law& law, typename Law::state_type* const (&s)[W],
+                                 const double (&d)[W], const double (&vs)[W], const double (&dw)[W],
+                                 double dt, double (&fn)[W], double (&fs)[W], double (&m)[W],
+                                 bool (&broke)[W]) {
+  rockdem::bond::lane_kinematics<vw> k;
   std::memcpy(&k.distance, d, sizeof d);
   std::memcpy(&k.vs, vs, sizeof vs);
   std::memcpy(&k.dw, dw, sizeof dw);
-  const typename Law::state_type* in[4] = {s[0], s[1], s[2], s[3]};
-  typename Law::template lanes<v4> l;
-  law.template gather<v4, 4>(in, l);
-  rockdem::bond::lane_force<v4> f;
-  law.template update_lanes<v4>(l, k, dt, f);
-  rockdem::bond::lane_mask<v4> mask;
-  law.template fails_lanes<v4>(l, f, mask);
-  law.template store<v4, 4>(s, l);
+  const typename Law::state_type* in[W];
+  for (std::size_t i = 0; i < W; ++i) in[i] = s[i];
+  typename Law::template lanes<vw> l;
+  law.template gather<vw, W>(in, l);
+  rockdem::bond::lane_force<vw> f;
+  law.template update_lanes<vw>(l, k, dt, f);
+  rockdem::bond::lane_mask<vw> mask;
+  law.template fails_lanes<vw>(l, f, mask);
+  law.template store<vw, W>(s, l);
   std::memcpy(fn, &f.fn, sizeof fn);
   std::memcpy(fs, &f.fs, sizeof fs);
   std::memcpy(m, &f.m, sizeof m);
-  std::int64_t b[4];
+  std::int64_t b[W];
   std::memcpy(b, &mask, sizeof b);
-  for (int i = 0; i < 4; ++i) broke[i] = b[i] != 0;
+  for (std::size_t i = 0; i < W; ++i) broke[i] = b[i] != 0;
 }
 
-// Four random bonds near their strengths: the lane interface on a vector of 4 doubles against
-// the scalar update and check_failure of each bond, bit for bit. Returns the bonds that broke.
+// W random bonds near their strengths: the lane interface against the scalar update and
+// check_failure of each bond, bit for bit. Returns the bonds that broke.
 template <class Law, class MakeState>
 int lanes_against_scalar(const Law& law, MakeState make_state, std::uint64_t seed, int groups) {
   rng g(seed);
   int broken = 0;
   for (int group = 0; group < groups; ++group) {
-    typename Law::state_type st[4], ref[4];
-    kinematics k[4];
-    double d[4], vs[4], dw[4];
-    for (int i = 0; i < 4; ++i) {
+    typename Law::state_type st[W], ref[W];
+    kinematics k[W];
+    double d[W], vs[W], dw[W];
+    for (std::size_t i = 0; i < W; ++i) {
       const double r1 = g.uniform(0.3e-3, 0.6e-3), r2 = g.uniform(0.3e-3, 0.6e-3);
       st[i] = make_state(g, r1, r2);
       ref[i] = st[i];
@@ -333,11 +345,12 @@ int lanes_against_scalar(const Law& law, MakeState make_state, std::uint64_t see
       k[i] = {vec2(1, 0), d[i], 0.0, vs[i], dw[i]};
     }
     const double dt = g.uniform(1e-9, 2e-8);
-    typename Law::state_type* s[4] = {&st[0], &st[1], &st[2], &st[3]};
-    double fn[4], fs[4], m[4];
-    bool broke[4];
+    typename Law::state_type* s[W];
+    for (std::size_t i = 0; i < W; ++i) s[i] = &st[i];
+    double fn[W], fs[W], m[W];
+    bool broke[W];
     lane_step(law, s, d, vs, dw, dt, fn, fs, m, broke);
-    for (int i = 0; i < 4; ++i) {
+    for (std::size_t i = 0; i < W; ++i) {
       CAPTURE(group);
       CAPTURE(i);
       const force fr = law.update(ref[i], k[i], dt);
@@ -356,7 +369,7 @@ int lanes_against_scalar(const Law& law, MakeState make_state, std::uint64_t see
 
 }  // namespace
 
-TEST_CASE("lane interface: the same bits as the scalar path on random bonds (4 doubles)") {
+TEST_CASE("lane interface: the same bits as the scalar path on random bonds") {
   constexpr int groups = 2000;
   SUBCASE("parallel bond") {
     const parallel_bond law = test_law();
@@ -372,7 +385,7 @@ TEST_CASE("lane interface: the same bits as the scalar path on random bonds (4 d
         11, groups);
     // Both outcomes are exercised.
     CHECK(broken > groups / 10);
-    CHECK(broken < 4 * groups - groups / 10);
+    CHECK(broken < static_cast<int>(W) * groups - groups / 10);
   }
   SUBCASE("the paper's bond") {
     const timoshenko_beam law{};
@@ -386,7 +399,7 @@ TEST_CASE("lane interface: the same bits as the scalar path on random bonds (4 d
         },
         12, groups);
     CHECK(broken > groups / 10);
-    CHECK(broken < 4 * groups - groups / 10);
+    CHECK(broken < static_cast<int>(W) * groups - groups / 10);
   }
 }
 #endif

@@ -4,6 +4,7 @@
 // whole state (positions, velocities, spins, bond and contact histories, platens) and the crack
 // log must be equal after every block of steps. A chunk plan over 2,000 disks has 8 chunks, so
 // the colours, the deferred pairs and the merging of cracks are all exercised.
+#include <rockdem/bond/parallel_bond.hpp>
 #include <rockdem/specimen/constructive_packing.hpp>
 
 #include "../support/scenes.hpp"
@@ -186,6 +187,30 @@ TEST_CASE("the SIMD loops on AVX2 give the same run as on the build's own lanes"
     }
     CHECK(wide.st.broken > 50);
   }
+}
+
+TEST_CASE(
+    "a user-style law on the SIMD loop: the parallel bond on AVX2 lanes as on the build's own") {
+  // bond::parallel_bond reaches the SIMD groups through its own lane interface
+  // (bond::LaneBondLaw), its tensile criterion with the moment in it: 4 bonds a group on AVX2
+  // and the build's own lanes must give the same run, through breakage.
+  using P = rockdem::model<rockdem::bond::parallel_bond>;
+  static_assert(rockdem::bond::LaneBondLaw<P::bond_law, engine_lanes>);
+  auto wide = compressed_specimen<P>(1, true, true);
+  auto own = compressed_specimen<P>(1, true, false);
+#if defined(ROCKDEM_AVX2_COPIES)
+  if (__builtin_cpu_supports("avx2")) CHECK(rockdem::bond_loop_lanes(wide.config) == 4);
+#endif
+  for (int block = 0; block < 4; ++block) {
+    rockdem::run(wide, 150);
+    rockdem::run(own, 150);
+    REQUIRE(state_is_finite(wide));
+    CHECK(wide.st.particles == own.st.particles);
+    CHECK(wide.st.log.cracks == own.st.log.cracks);
+    CHECK(same_bond_history(wide, own));
+  }
+  MESSAGE("parallel bond: " << wide.st.broken << " bonds broken");
+  CHECK(wide.st.broken > 50);
 }
 
 TEST_CASE("the skin check swept after the integrator is the full sweep's, and restore drops it") {
