@@ -1,9 +1,9 @@
-// The contact pass's gap filter (sim/simulation.hpp, scratch::gap_filter; sim/step.hpp,
-// contact_range): a candidate whose clearance at the last rebuild exceeds twice the largest
-// particle move since then cannot touch, and is skipped. Skipping must change nothing: each run
-// is stepped beside a copy whose filter is switched off before every step (every candidate
-// tested, the engine as it was without the filter), and the two must agree bit for bit. The
-// skipped pairs are checked against the positions of the pass that skipped them.
+// The contact pass's gap filter (sim/simulation.hpp, scratch::gap_filter; sim/neighbors.hpp,
+// its rule; sim/kernels.hpp, contact_range): a candidate whose clearance at the last rebuild
+// exceeds twice the largest particle move since then cannot touch, and is skipped. Skipping must
+// change nothing: each run is stepped beside a copy whose filter is switched off before every step
+// (every candidate tested, the engine as it was without the filter), and the two must agree bit for
+// bit. The skipped pairs are checked against the positions of the pass that skipped them.
 #include <rockdem/specimen/constructive_packing.hpp>
 
 #include "../support/scenes.hpp"
@@ -63,7 +63,7 @@ void step_both(Sim& sim, Sim& plain, std::size_t& skipped, bool& skipped_apart) 
   const auto& g = sim.work.gaps;
   if (!g.valid(st.contacts.size(), st.rebuilds) || g.limit == 255) return;
   for (std::size_t k = 0; k < st.contacts.size(); ++k) {
-    if (g.gap[k] <= g.limit) continue;
+    if (rockdem::detail::gap_may_touch(g.gap[k], g.limit)) continue;
     ++skipped;
     const auto& c = st.contacts[k];
     const double d = (x[c.b] - x[c.a]).norm();

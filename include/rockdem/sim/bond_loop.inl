@@ -1,4 +1,4 @@
-// The hot loop of the bond pass, compiled once per instruction set. No include guard: sim/step.hpp
+// The hot loop of the bond pass, compiled once per instruction set. No include guard: sim/kernels.hpp
 // includes this file once for the build's own target (namespace `generic`) and, with GCC on
 // x86-64 where the build has not enabled AVX itself, once more inside `#pragma GCC target("avx2")`
 // (namespace `avx2`), which the step picks at run time where the processor has AVX2

@@ -69,7 +69,7 @@ inline chunk_plan plan_chunks(std::size_t n, std::size_t size = 0) {
 /// not made smaller than min_chunk_size: on the peers' 9,501-disk job, one thread, 64 disks a
 /// chunk (149 chunks) took 1.189-1.193 s, 128 took 1.151-1.157 s, 256 (38 chunks) 1.113-1.140
 /// s; two threads 0.573-0.583, 0.559-0.565 and 0.552-0.561 s. More chunks would only even out
-/// the threads' shares of a colour in the phased schedule; the one-pass schedule (sim/step.hpp)
+/// the threads' shares of a colour in the phased schedule; the one-pass schedule (sim/schedule.hpp)
 /// splits the chunks into runs and needs 4 a thread: a smaller scene still gets 16 chunks where
 /// chunks of 64 allow it (4 threads).
 inline constexpr std::size_t min_chunk_size = 256;
@@ -302,7 +302,7 @@ void for_each_chunk(thread_pool& pool, const chunk_plan& plan, std::size_t color
 
 /// @brief When each chunk was last finished, one cache line per chunk, for a schedule in which
 /// threads wait on single chunks of each other instead of meeting at a join (the step's one-pass
-/// schedule, sim/step.hpp). A chunk is done in run g when its stamp equals g (release on the
+/// schedule, sim/schedule.hpp). A chunk is done in run g when its stamp equals g (release on the
 /// writer, acquire on the reader), so the stamps never need clearing. Copying gives empty stamps
 /// (like pool_handle): a copy of a simulation shares nothing with the original.
 class chunk_stamps {

@@ -122,7 +122,7 @@ struct scratch {
   /// chunk never changes the result, so timing it cannot either.
   std::vector<double> chunk_ns;
   std::uint64_t checked_step = ~std::uint64_t{0};  ///< step whose list order was last verified
-  // The one-pass schedule of several threads (step.hpp, detail::one_pass_step).
+  // The one-pass schedule of several threads (sim/schedule.hpp, detail::one_pass_step).
   parallel::chunk_stamps stamps;  ///< when each chunk was last done
   /// Work per second of each thread in its region at the last steps (chunk weights per ns,
   /// smoothed): the next step's split. Timing cannot change a result.
@@ -151,7 +151,8 @@ struct scratch {
   /// twice the largest move of a particle since the rebuild (`moved`, the largest over every
   /// pass so far), so a pair with gap > 2 moved cannot touch and its history is still at rest:
   /// the contact pass skips it without reading its record (contact_range). Valid while
-  /// `rebuilds` is the state's rebuild count and the list keeps its length.
+  /// `rebuilds` is the state's rebuild count and the list keeps its length. The rule: gap_unit,
+  /// gap_units, gap_limit, gap_may_touch (sim/neighbors.hpp).
   struct gap_filter {
     std::vector<std::uint8_t> gap;
     double unit = 0;           ///< m per gap unit
@@ -195,8 +196,8 @@ struct settings {
   /// same run with any thread count is bit-identical.
   unsigned threads = 1;
   /// With several threads, take each step in one pass of the threads where that applies (no join
-  /// between the colours and the integrator: sim/step.hpp, detail::one_pass_step); false: always
-  /// the phased schedule. The same results either way; a switch for comparing the two.
+  /// between the colours and the integrator: sim/schedule.hpp, detail::one_pass_step); false:
+  /// always the phased schedule. The same results either way; a switch for comparing the two.
   bool one_pass = true;
   /// Run the bond loop and the leapfrog's implicit update on AVX2, 4 bonds or particles a group,
   /// where the processor has it and the build has not enabled AVX itself (GCC on x86-64:

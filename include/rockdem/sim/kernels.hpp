@@ -1,0 +1,413 @@
+#pragma once
+/// @file
+/// @brief The per-pair force kernels of the step: the bond pass (bond_loop.inl, once per
+/// instruction set), the contact pass and the wall pass, and the platens' reactions.
+
+#include "rockdem/core/lanes.hpp"
+#include "rockdem/damping/critical_viscous.hpp"
+#include "rockdem/sim/neighbors.hpp"
+#include "rockdem/sim/simulation.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+namespace rockdem {
+
+namespace detail {
+
+/// @brief A dashpot between a and b with coefficient c, Jacobians (ga, gra) and (gb, grb), and
+/// the current contributions wa = ga . u_a, wb = gb . u_b to its relative velocity: its force at
+/// the current velocities, and with implicit damping its own blocks c g g^T (the integrator
+/// takes each particle's own part at the new velocity, integrate/leapfrog.hpp).
+template <class M>
+inline void add_dashpot(scratch<M>& w, const typename M::damper&, index_t a, const vec2& ga,
+                        double gra, index_t b, const vec2& gb, double grb, double c, double wa,
+                        double wb) {
+  auto& l = w.load;
+  l.add(a, -c * (wa + wb), ga, gra);
+  l.add(b, -c * (wa + wb), gb, grb);
+  if constexpr (M::implicit_damping) {
+    l.add_block(a, c, ga, gra);
+    l.add_block(b, c, gb, grb);
+  }
+}
+
+/// @brief A one-sided dashpot between particle p and a platen whose motion adds `wwall` to the
+/// relative velocity.
+template <class M>
+inline void add_wall_dashpot(scratch<M>& w, index_t p, const vec2& g, double gr, double c,
+                             double wp, double wwall) {
+  auto& l = w.load;
+  l.add(p, -c * (wp + wwall), g, gr);
+  if constexpr (M::implicit_damping) l.add_block(p, c, g, gr);
+}
+
+template <class M>
+inline double pair_mass_of(const particle_store<M::rotational>& p, index_t a, index_t b) {
+  return damping::pair_mass(p.mass(a), p.mass(b));
+}
+
+/// @brief What the bond loop stopped at: a bond that is deferred or that breaks (with its
+/// kinematics, spring forces and the crack the law's check_failure gave, to which the pass adds
+/// time, step, place and particles).
+struct bond_event {
+  double d = 0, nx = 0, ny = 0;
+  bond::force fr;
+  bond::crack c;
+};
+
+/// @brief A bond's loads on its two particles and, with implicit dashpots, its block c g g^T
+/// (the same for both but for the signs of the xw, yw terms), on numbers or on lanes.
+template <class T>
+struct bond_terms {
+  T fax, fay, fbx, fby, ta, tb;
+  T bxx, bxy, byy, bxw, byw, bww;
+};
+
+/// @brief The loads of one bond (or of W bonds, lane by lane) from its spring forces (fn, fs, m)
+/// and, with a viscous damper, its dashpots cn, cs at the current velocities (eq 6-7). na, nb,
+/// ta, tb are the normal and tangential velocities of a and b, wa, wb their spins.
+/// Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
+/// g_s = (-t, -h | t, -h), g_theta = (0, -1 | 0, 1).
+template <bool Viscous, bool Implicit, class T>
+[[gnu::always_inline]] inline void bond_loads(const T& nx, const T& ny, const T& h, const T& na,
+                                              const T& nb, const T& ta, const T& tb, const T& wa,
+                                              const T& wb, const T& fn, const T& fs, const T& m,
+                                              const T& cn, const T& cs, bond_terms<T>& o) {
+  o = bond_terms<T>{};
+  T Fa_n = -fn, Fa_t = -fs, Fb_n = fn, Fb_t = fs;
+  o.ta = -h * fs - m;
+  o.tb = -h * fs + m;
+  if constexpr (Viscous) {
+    const T sa = -ta - h * wa, sb = tb - h * wb;  // shear parts of a and b
+    // With implicit damping the integrator takes each particle's own part at the new velocity
+    // through its block.
+    const T wn = nb - na, ws = sa + sb;
+    Fa_n += cn * wn;
+    Fb_n -= cn * wn;
+    Fa_t += cs * ws;
+    o.ta += cs * h * ws;
+    Fb_t -= cs * ws;
+    o.tb += cs * h * ws;
+    if constexpr (Implicit) {  // t t^T = [ny^2, -nx ny; -nx ny, nx^2]
+      const T nxx = nx * nx, nyy = ny * ny, nxy = nx * ny;
+      o.bxx = cn * nxx + cs * nyy;
+      o.byy = cn * nyy + cs * nxx;
+      o.bxy = (cn - cs) * nxy;
+      const T csh = cs * h;
+      o.bxw = -csh * ny;
+      o.byw = csh * nx;
+      o.bww = csh * h;
+    }
+  }
+  o.fax = Fa_n * nx - Fa_t * ny;
+  o.fay = Fa_n * ny + Fa_t * nx;
+  o.fbx = Fb_n * nx - Fb_t * ny;
+  o.fby = Fb_n * ny + Fb_t * nx;
+}
+
+/// @brief Add lane i of a bond's terms to its particles a and b. The block is rounded to float
+/// once and summed in float (core/particles.hpp).
+template <bool Rot, bool Implicit, class T>
+[[gnu::always_inline]] inline void scatter_bond(const bond_terms<T>& o, int i, index_t a, index_t b,
+                                                vec2* __restrict f, double* __restrict tq,
+                                                damping_block* __restrict blk) {
+  auto lane = [i](const T& v) -> double {
+    if constexpr (std::is_same_v<T, double>)
+      return v;
+    else
+      return v[i];
+  };
+  if constexpr (Implicit) {
+    damping_block& A = blk[a];
+    damping_block& B = blk[b];
+    const float fxx = static_cast<float>(lane(o.bxx)), fxy = static_cast<float>(lane(o.bxy)),
+                fyy = static_cast<float>(lane(o.byy));
+    A.xx += fxx, A.xy += fxy, A.yy += fyy;
+    B.xx += fxx, B.xy += fxy, B.yy += fyy;
+    if constexpr (Rot) {
+      const float fxw = static_cast<float>(lane(o.bxw)), fyw = static_cast<float>(lane(o.byw)),
+                  fww = static_cast<float>(lane(o.bww));
+      A.xw += fxw, A.yw += fyw, A.ww += fww;
+      B.xw -= fxw, B.yw -= fyw, B.ww += fww;
+    }
+  }
+  f[a].x() += lane(o.fax);
+  f[a].y() += lane(o.fay);
+  f[b].x() += lane(o.fbx);
+  f[b].y() += lane(o.fby);
+  if constexpr (Rot) {
+    tq[a] += lane(o.ta);
+    tq[b] += lane(o.tb);
+  }
+}
+
+}  // namespace detail
+
+}  // namespace rockdem
+
+// The bond loop for the build's own target, and where GCC builds for x86-64 without AVX, once
+// more for AVX2, picked at run time (bond_loop.inl).
+#if defined(__AVX__)
+#define ROCKDEM_BOND_LANES 4
+#else
+#define ROCKDEM_BOND_LANES 2
+#endif
+#define ROCKDEM_BOND_NS generic
+#include "rockdem/sim/bond_loop.inl"
+
+#if defined(ROCKDEM_AVX2_COPIES)
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define ROCKDEM_BOND_LANES 4
+#define ROCKDEM_BOND_NS avx2
+#include "rockdem/sim/bond_loop.inl"
+#pragma GCC pop_options
+#endif
+
+namespace rockdem {
+
+namespace detail {
+
+/// @brief The bond kernel on bonds [first, last): eq 1-3 for every intact bond, breakage
+/// (section 2.2) in the step where the strength is reached, the bond's loads and dashpots
+/// (eq 6-8), by bond_loop. A bond whose a is outside [lo, hi) or whose b is outside [lo, limit)
+/// is not computed but appended to `deferred` (it would write outside this chunk's colour).
+/// Cracks go to `cracks` in bond order; a broken bond is marked b = a.
+template <class M>
+void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
+                std::size_t hi, std::size_t limit, std::vector<bond::crack>& cracks,
+                std::vector<std::size_t>& deferred) {
+  if constexpr (M::has_bonds) {
+    auto& st = sim.st;
+    auto& p = st.particles;
+    auto& w = sim.work;
+    const auto& law = sim.law.bond;
+    // The rate-form springs (eq 2-3) add the motion from x(n-1) to x(n), v(n-1/2) dt. The bonds
+    // form at x(0), so at the first step there is no earlier motion to add: the velocities given
+    // at the start are v(-1/2) only for the integrator.
+    const double dt = st.step == 0 ? 0.0 : sim.dt;
+    constexpr bool rot = M::rotational;
+    const double* om = nullptr;
+    double* tq = nullptr;
+    if constexpr (rot) {
+      om = p.rot.omega.data();
+      tq = w.load.torque.data();
+    }
+    damping_block* blk = M::implicit_damping ? w.load.block.data() : nullptr;
+    (void)lo;
+    (void)hi;
+    bond_event ev;
+    [[maybe_unused]] const bool wide = use_avx2_lanes(sim.config);
+    for (std::size_t q = first; q < last; ++q) {
+#if defined(ROCKDEM_AVX2_COPIES)
+      if (wide)
+        q = avx2::bond_loop<rot, M::damper::viscous, M::implicit_damping>(
+            law, st.bonds.data(), q, last, limit, p.x.data(), p.v.data(), om, w.load.f.data(), tq,
+            blk, dt, &ev);
+      else
+#endif
+        q = generic::bond_loop<rot, M::damper::viscous, M::implicit_damping>(
+            law, st.bonds.data(), q, last, limit, p.x.data(), p.v.data(), om, w.load.f.data(), tq,
+            blk, dt, &ev);
+      if (q == last) break;
+      auto& bd = st.bonds[q];
+      if (bd.b >= limit) {
+        deferred.push_back(q);
+        continue;
+      }
+      bond::crack c = ev.c;
+      c.time = st.time;
+      c.step = st.step;
+      c.position = p.x[bd.a] + (0.5 * ev.d) * vec2(ev.nx, ev.ny);
+      c.a = bd.a;
+      c.b = bd.b;
+      cracks.push_back(c);
+      bd.b = bd.a;  // mark: a bond with a == b is dropped after the pass
+    }
+  }
+}
+
+}  // namespace detail
+
+/// @brief Bonds per SIMD group of the step's bond loop with these settings on this processor:
+/// 4 on AVX2 (settings::wide_lanes) or where the build enables AVX, else 2; 1 without GCC's
+/// vector extension. The results do not depend on it.
+inline std::size_t bond_loop_lanes(const settings& config) {
+#if defined(__GNUC__)
+  return detail::use_avx2_lanes(config) ? 4 : detail::generic::bond_lanes;
+#else
+  (void)config;
+  return 1;
+#endif
+}
+
+namespace detail {
+
+/// @brief The contact pass: every candidate pair that overlaps gets the contact law (eq 16-17,
+/// 20-21, 24) and its dashpots (eq 22-23). The contact point sits on the overlap's midline, at
+/// la = ra - delta/2 from a and lb = rb - delta/2 from b, so la + lb = d (objective).
+/// Pairs [first, last) of the contact list; a pair outside [lo, hi) x [lo, limit) is deferred
+/// as in bond_range. The pairs that the gap filter cannot rule out (scratch::gap_filter; all of
+/// them without valid gaps) are taken 64 at a time as a bit mask. Most candidates do not touch:
+/// their test reads the positions and radii through local pointers (a store to a contact's
+/// history cannot move them).
+template <class M>
+void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
+                   std::size_t hi, std::size_t limit, std::vector<std::size_t>& deferred) {
+  if constexpr (M::has_contacts) {
+    contact_record<M>* const cs = sim.st.contacts.data();
+    const vec2* const x = sim.st.particles.x.data();
+    const double* const r = sim.st.particles.r.data();
+    const auto& law = sim.law.contact;
+    const auto& gaps = sim.work.gaps;
+    const std::uint8_t* const gap = gaps.limit == 255 ? nullptr : gaps.gap.data();
+    for (std::size_t q0 = first; q0 < last; q0 += 64) {
+      for (std::uint64_t m =
+               gap_mask(gap == nullptr ? nullptr : gap + q0, std::min<std::size_t>(64, last - q0),
+                        gaps.limit, gap == nullptr ? 0 : gaps.gap.size() - q0);
+           m != 0; m &= m - 1) {
+        const std::size_t q = q0 + static_cast<std::size_t>(std::countr_zero(m));
+        contact_record<M>& c = cs[q];
+        const index_t a = c.a, b = c.b;
+        if (a < lo || a >= hi || b < lo || b >= limit) [[unlikely]] {
+          deferred.push_back(q);
+          continue;
+        }
+        const vec2 dx = x[b] - x[a];
+        const double d2 = dx.squaredNorm();
+        const double reach = r[a] + r[b];
+        if (d2 >= reach * reach) {
+          law.reset(c.s);
+          continue;
+        }
+        auto& p = sim.st.particles;
+        auto& w = sim.work;
+        const double d = std::sqrt(d2);
+        const double delta = reach - d;
+        const vec2 n = dx / d;
+        const vec2 t = perp(n);
+        const double la = r[a] - 0.5 * delta, lb = r[b] - 0.5 * delta;
+        const vec2 dv = p.v[b] - p.v[a];
+        const double wa = p.omega(a), wb = p.omega(b);
+        const double vs = M::tangential ? dv.dot(t) - la * wa - lb * wb : 0.0;
+        const contact::force f = law.update(c.s, delta, vs, sim.dt);
+        w.load.add(a, 1.0, -f.fn * n - f.fs * t, -la * f.fs);
+        w.load.add(b, 1.0, f.fn * n + f.fs * t, -lb * f.fs);
+        if constexpr (M::damper::viscous) {
+          const double mij = detail::pair_mass_of<M>(p, a, b);
+          const auto& dmp = sim.law.damper;
+          detail::add_dashpot<M>(w, dmp, a, -n, 0.0, b, n, 0.0, dmp.coefficient(mij, f.kn),
+                                 -p.v[a].dot(n), p.v[b].dot(n));
+          if constexpr (M::tangential)
+            detail::add_dashpot<M>(w, dmp, a, -t, -la, b, t, -lb, dmp.coefficient(mij, f.ks),
+                                   -p.v[a].dot(t) - la * wa, p.v[b].dot(t) - lb * wb);
+        }
+      }
+    }
+  }
+}
+
+/// @brief The wall contacts [first, last): particles on the platens (eq 18-19 with the wall's
+/// modulus, the wall's friction). The contact point is on the wall surface, at r - delta from
+/// the centre. Each contact writes only its own particle's loads and its own slot k of the
+/// reaction scratch (the spring force, kept so that the platen's reaction can be completed with
+/// the dashpots at the new velocities after the update), so ranges of contacts whose particles
+/// lie in one chunk run in parallel with the chunk's pairs.
+template <class M>
+void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
+  if constexpr (M::has_contacts) {
+    auto& st = sim.st;
+    auto& w = sim.work;
+    auto& p = st.particles;
+    const auto& law = sim.law.contact;
+    const double dt = sim.dt;
+    for (std::size_t k = first; k < last; ++k) {
+      auto& c = st.wall_contacts[k];
+      const boundary::platen& wall = st.walls[c.wall];
+      const index_t i = c.p;
+      const double delta = p.r[i] - wall.distance(p.x[i]);
+      auto& term = w.wall[k];
+      term.touching = delta > 0;
+      if (!(delta > 0)) {
+        law.reset_wall(c.s);
+        continue;
+      }
+      const vec2 n = wall.normal;
+      const vec2 t = perp(n);
+      const double l = p.r[i] - delta;
+      const vec2 dv = p.v[i] - wall.velocity;
+      const double wi = p.omega(i);
+      const double vs = M::tangential ? dv.dot(t) - l * wi : 0.0;
+      const contact::force f = law.update_wall(c.s, wall, delta, vs, dt);
+      const vec2 spring = f.fn * n + f.fs * t;
+      w.load.add(i, 1.0, spring, -l * f.fs);
+      term.spring = spring;
+      double cn = 0, cs = 0;
+      if constexpr (M::damper::viscous) {
+        const auto& dmp = sim.law.damper;
+        const double m = damping::pair_mass(p.mass(i), INFINITY);  // eq 8, rigid wall: 2 m
+        cn = dmp.coefficient(m, f.kn);
+        detail::add_wall_dashpot<M>(w, i, n, 0.0, cn, p.v[i].dot(n), -wall.velocity.dot(n));
+        if constexpr (M::tangential) {
+          cs = dmp.coefficient(m, f.ks);
+          detail::add_wall_dashpot<M>(w, i, t, -l, cs, p.v[i].dot(t) - l * wi,
+                                      -wall.velocity.dot(t));
+        }
+      }
+      term.cn = cn;
+      term.cs = cs;
+      term.lever = l;
+    }
+  }
+}
+
+/// @brief Size the wall contacts' reaction scratch for this step.
+template <class M>
+void prepare_wall_scratch(simulation<M>& sim) {
+  // Every slot is written by wall_range before wall_reactions reads it (touching first).
+  sim.work.wall.resize(sim.st.wall_contacts.size());
+}
+
+}  // namespace detail
+
+/// @brief The wall pass alone, serially: every wall contact's loads (detail::wall_range). The
+/// step runs the same contacts inside the chunk plan, beside the pairs of their particles.
+template <class M>
+void wall_pass(simulation<M>& sim) {
+  detail::prepare_wall_scratch(sim);
+  detail::wall_range(sim, 0, sim.st.wall_contacts.size());
+}
+
+/// @brief The platens' reactions: minus the spring forces on their particles, minus the dashpot
+/// forces at the velocities just computed (what the particles actually received).
+template <class M>
+void wall_reactions(simulation<M>& sim) {
+  auto& st = sim.st;
+  auto& w = sim.work;
+  for (auto& wall : st.walls) wall.force = vec2::Zero();
+  if constexpr (M::has_contacts) {
+    const auto& p = st.particles;
+    for (std::size_t k = 0; k < w.wall.size(); ++k) {
+      const auto& term = w.wall[k];
+      if (!term.touching) continue;
+      const auto& c = st.wall_contacts[k];
+      boundary::platen& wall = st.walls[c.wall];
+      vec2 f = term.spring;
+      if constexpr (M::damper::viscous) {
+        const vec2 n = wall.normal, t = perp(n);
+        const vec2 dv = p.v[c.p] - wall.velocity;
+        f -= term.cn * dv.dot(n) * n;
+        if constexpr (M::tangential) f -= term.cs * (dv.dot(t) - term.lever * p.omega(c.p)) * t;
+      }
+      wall.force -= f;
+    }
+  }
+}
+
+}  // namespace rockdem
