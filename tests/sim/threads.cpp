@@ -160,44 +160,16 @@ TEST_CASE("the SIMD bond groups give the same run as one bond at a time") {
   CHECK(grouped.st.broken > 50);
 }
 
-TEST_CASE("the SIMD loops on AVX2 give the same run as on the build's own lanes") {
-  // settings::wide_lanes picks, where the processor has AVX2, the bond loop and the leapfrog's
-  // implicit update compiled for it (4 bonds or particles a group, sim/bond_loop.inl,
-  // integrate/leapfrog_group.inl) over the build's own (2 without -mavx). Neither
-  // contracts multiply-adds, so the runs must agree bit for bit, through breakage, with 1 and 2
-  // threads.
-  for (unsigned threads : {1u, 2u}) {
-    auto wide = compressed_specimen<M>(threads, true, true);
-    auto own = compressed_specimen<M>(threads, true, false);
-    MESSAGE(threads << " thread(s): bond loop lanes " << rockdem::bond_loop_lanes(wide.config)
-                    << " against " << rockdem::bond_loop_lanes(own.config));
-    CHECK(rockdem::bond_loop_lanes(own.config) == rockdem::detail::generic::bond_lanes);
-#if defined(ROCKDEM_AVX2_COPIES)
-    if (__builtin_cpu_supports("avx2")) CHECK(rockdem::bond_loop_lanes(wide.config) == 4);
-#endif
-    for (int block = 0; block < 4; ++block) {
-      rockdem::run(wide, 150);
-      rockdem::run(own, 150);
-      REQUIRE(state_is_finite(wide));
-      CHECK(wide.st.particles == own.st.particles);
-      CHECK(wide.st.log.cracks == own.st.log.cracks);
-      CHECK(same_bond_history(wide, own));
-      for (std::size_t k = 0; k < wide.st.walls.size(); ++k)
-        CHECK(wide.st.walls[k].force == own.st.walls[k].force);
-    }
-    CHECK(wide.st.broken > 50);
-  }
-}
-
-TEST_CASE(
-    "a user-style law on the SIMD loop: the parallel bond on AVX2 lanes as on the build's own") {
-  // bond::parallel_bond reaches the SIMD groups through its own lane interface
-  // (bond::LaneBondLaw), its tensile criterion with the moment in it: 4 bonds a group on AVX2
-  // and the build's own lanes must give the same run, through breakage.
-  using P = rockdem::model<rockdem::bond::parallel_bond>;
-  static_assert(rockdem::bond::LaneBondLaw<P::bond_law, engine_lanes>);
-  auto wide = compressed_specimen<P>(1, true, true);
-  auto own = compressed_specimen<P>(1, true, false);
+// A specimen of model P on AVX2 lanes (where the processor has them) and on the build's own,
+// stepped side by side through breakage: after every block the same state, cracks and platen
+// reactions, bit for bit. Returns the bonds broken.
+template <class P>
+std::size_t wide_against_own(unsigned threads) {
+  auto wide = compressed_specimen<P>(threads, true, true);
+  auto own = compressed_specimen<P>(threads, true, false);
+  MESSAGE(threads << " thread(s): bond loop lanes " << rockdem::bond_loop_lanes(wide.config)
+                  << " against " << rockdem::bond_loop_lanes(own.config));
+  CHECK(rockdem::bond_loop_lanes(own.config) == rockdem::detail::generic::bond_lanes);
 #if defined(ROCKDEM_AVX2_COPIES)
   if (__builtin_cpu_supports("avx2")) CHECK(rockdem::bond_loop_lanes(wide.config) == 4);
 #endif
@@ -208,9 +180,31 @@ TEST_CASE(
     CHECK(wide.st.particles == own.st.particles);
     CHECK(wide.st.log.cracks == own.st.log.cracks);
     CHECK(same_bond_history(wide, own));
+    for (std::size_t k = 0; k < wide.st.walls.size(); ++k)
+      CHECK(wide.st.walls[k].force == own.st.walls[k].force);
   }
-  MESSAGE("parallel bond: " << wide.st.broken << " bonds broken");
-  CHECK(wide.st.broken > 50);
+  return wide.st.broken;
+}
+
+TEST_CASE("the SIMD loops on AVX2 give the same run as on the build's own lanes") {
+  // settings::wide_lanes picks, where the processor has AVX2, the bond loop and the leapfrog's
+  // implicit update compiled for it (4 bonds or particles a group, sim/bond_loop.inl,
+  // integrate/leapfrog_group.inl) over the build's own (2 without -mavx). Neither
+  // contracts multiply-adds, so the runs must agree bit for bit, through breakage, with 1 and 2
+  // threads.
+  for (unsigned threads : {1u, 2u}) CHECK(wide_against_own<M>(threads) > 50);
+}
+
+TEST_CASE(
+    "a user-style law on the SIMD loop: the parallel bond on AVX2 lanes as on the build's own") {
+  // bond::parallel_bond reaches the SIMD groups through its own lane interface
+  // (bond::LaneBondLaw), its tensile criterion with the moment in it: 4 bonds a group on AVX2
+  // and the build's own lanes must give the same run, through breakage.
+  using P = rockdem::model<rockdem::bond::parallel_bond>;
+  static_assert(rockdem::bond::LaneBondLaw<P::bond_law, engine_lanes>);
+  const std::size_t broken = wide_against_own<P>(1);
+  MESSAGE("parallel bond: " << broken << " bonds broken");
+  CHECK(broken > 50);
 }
 
 TEST_CASE("the skin check swept after the integrator is the full sweep's, and restore drops it") {
