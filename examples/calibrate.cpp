@@ -32,7 +32,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -206,25 +205,11 @@ struct spread {
   template <class Task>
   std::vector<lab::macro_properties> operator()(std::size_t n, const std::vector<double>& cost,
                                                 Task&& task) {
-    const auto order = ensemble::longest_first(cost);
-    const auto one = [&](std::size_t k) {
-      const lab::macro_properties m = task(k);
-      std::string bytes(sizeof m, '\0');
-      std::memcpy(bytes.data(), &m, sizeof m);
-      return bytes;
-    };
-    const auto ignore = [](std::size_t, const std::string&) {};
-    std::vector<std::string> raw;
-#if ROCKDEM_HAVE_MPI
-    if (mpi)
-      raw = ensemble::run_mpi(MPI_COMM_WORLD, n, order, jobs, one, ignore);
-    else
-#endif
-      raw = ensemble::run_local(n, order, jobs, one, ignore);
-    std::vector<lab::macro_properties> out(n);
-    for (std::size_t k = 0; k < n; ++k) std::memcpy(&out[k], raw[k].data(), sizeof out[k]);
     simulations += n;
-    return out;
+#if ROCKDEM_HAVE_MPI
+    if (mpi) return ensemble::mpi_map{MPI_COMM_WORLD, jobs}(n, cost, task);
+#endif
+    return ensemble::threaded_map{jobs}(n, cost, task);
   }
 };
 

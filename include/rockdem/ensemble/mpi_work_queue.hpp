@@ -30,6 +30,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -332,5 +333,21 @@ std::vector<std::string> run_mpi(MPI_Comm comm, std::size_t n,
   if (!failed && received != n) failed = true, failure = "ensemble: a task gave no result";
   return q::broadcast(comm, rank, std::move(results), std::move(failure), failed);
 }
+
+/// @brief run_mpi as a map for callers that take `map(n, cost, task)`, as threaded_map: task(k)
+/// for k < n over the ranks of `comm`, `jobs` on each, the longest first; every rank gets the
+/// results by k.
+struct mpi_map {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  unsigned jobs = 1;
+
+  template <class Task>
+  auto operator()(std::size_t n, const std::vector<double>& cost, Task&& task) const {
+    using result = std::invoke_result_t<Task&, std::size_t>;
+    return from_bytes<result>(run_mpi(
+        comm, n, longest_first(cost), jobs, [&](std::size_t k) { return to_bytes(task(k)); },
+        [](std::size_t, const std::string&) {}));
+  }
+};
 
 }  // namespace rockdem::ensemble

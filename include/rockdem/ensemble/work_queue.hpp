@@ -118,6 +118,26 @@ std::vector<std::string> run_local(std::size_t n, const std::vector<std::size_t>
   return results;
 }
 
+/// @brief A trivially copyable task result as the byte string the queues carry, and back.
+template <class T>
+std::string to_bytes(const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>, "ensemble: a result must be trivially copyable");
+  std::string bytes(sizeof v, '\0');
+  std::memcpy(bytes.data(), &v, sizeof v);
+  return bytes;
+}
+template <class T>
+std::vector<T> from_bytes(const std::vector<std::string>& raw) {
+  static_assert(std::is_trivially_copyable_v<T>, "ensemble: a result must be trivially copyable");
+  std::vector<T> out(raw.size());
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    if (raw[k].size() != sizeof(T))
+      throw std::runtime_error("ensemble: a result of the wrong size");
+    std::memcpy(&out[k], raw[k].data(), sizeof(T));
+  }
+  return out;
+}
+
 /// @brief run_local as a map for callers that take `map(n, cost, task)`
 /// (lab::run_macro_tests_averaged): task(k) for k < n on `jobs` threads, the longest first by
 /// cost[k], the results by k. A task's result is a trivially copyable value.
@@ -127,19 +147,9 @@ struct threaded_map {
   template <class Task>
   auto operator()(std::size_t n, const std::vector<double>& cost, Task&& task) const {
     using result = std::invoke_result_t<Task&, std::size_t>;
-    static_assert(std::is_trivially_copyable_v<result>,
-                  "threaded_map: a task's result must be trivially copyable");
-    const auto one = [&](std::size_t k) {
-      const result r = task(k);
-      std::string bytes(sizeof r, '\0');
-      std::memcpy(bytes.data(), &r, sizeof r);
-      return bytes;
-    };
-    const std::vector<std::string> raw =
-        run_local(n, longest_first(cost), jobs, one, [](std::size_t, const std::string&) {});
-    std::vector<result> out(n);
-    for (std::size_t k = 0; k < n; ++k) std::memcpy(&out[k], raw[k].data(), sizeof out[k]);
-    return out;
+    return from_bytes<result>(run_local(
+        n, longest_first(cost), jobs, [&](std::size_t k) { return to_bytes(task(k)); },
+        [](std::size_t, const std::string&) {}));
   }
 };
 
