@@ -59,6 +59,7 @@
 /// bonds and contacts, and a copy of the particles' positions and velocities).
 
 #include "rockdem/bond/kinematics.hpp"
+#include "rockdem/sim/pair_kinematics.hpp"
 #include "rockdem/contact/concepts.hpp"
 #include "rockdem/core/error.hpp"
 #include "rockdem/damping/critical_viscous.hpp"
@@ -434,15 +435,11 @@ private:
         next_bond_.push_back({neighbor::pair_key(bd.a, bd.b), bd.s});
         if constexpr (M::damper::viscous) {
           const index_t a = bd.a, b = bd.b;
-          const vec2 dx = x[b] - x[a];
-          const double d = dx.norm();
-          const vec2 n = dx / d, t = perp(n);
-          const double h = 0.5 * d;
-          dashpot(bd.c.cn, dt, -n.dot(u[a]), -n.dot(u1[a]), n.dot(u[b]), n.dot(u1[b]), damp_c,
-                  damp_h);
+          const bond_pair<double> k0 = bond_pair_at(x[a], x[b], u[a], u[b], w0(a), w0(b));
+          const bond_pair<double> k1 = bond_pair_at(x[a], x[b], u1[a], u1[b], w1(a), w1(b));
+          dashpot(bd.c.cn, dt, -k0.na, -k1.na, k0.nb, k1.nb, damp_c, damp_h);
           if constexpr (M::rotational)
-            dashpot(bd.c.cs, dt, -t.dot(u[a]) - h * w0(a), -t.dot(u1[a]) - h * w1(a),
-                    t.dot(u[b]) - h * w0(b), t.dot(u1[b]) - h * w1(b), damp_c, damp_h);
+            dashpot(bd.c.cs, dt, k0.sa, k1.sa, k0.sb, k1.sb, damp_c, damp_h);
         }
       }
       // The broken bonds' state at level n is the engine's update from level n - 1, redone
@@ -453,15 +450,10 @@ private:
           if (!broke_now(bp.key)) continue;
           const auto a = static_cast<index_t>(bp.key >> 32), b = static_cast<index_t>(bp.key);
           bond_state s = bp.s;
-          const vec2 dx = x[b] - x[a];
-          const double d = dx.norm();
-          const vec2 n = dx / d, t = perp(n);
-          const double h = 0.5 * d;
-          const double wa = w0(a), wb = w0(b);
-          const bond::kinematics kin{n, d, n.dot(u[b] - u[a]), t.dot(u[b] - u[a]) - h * (wa + wb),
-                                     wb - wa};
+          const bond_pair<double> k = bond_pair_at(x[a], x[b], u[a], u[b], w0(a), w0(b));
+          const bond::kinematics kin = kinematics_of(k);
           const bond::force fr = law.update(s, kin, level == 0 ? 0.0 : dt);
-          const double held = law.strain_energy(s, d);
+          const double held = law.strain_energy(s, k.d);
           crack_held += held;
           crack += held + 0.5 * dt * (fr.fn * kin.vn + fr.fs * kin.vs + fr.m * kin.dw);
         }
@@ -497,19 +489,18 @@ private:
           continue;
         }
         const double d = std::sqrt(d2);
-        const double delta = reach - d;
-        const vec2 n = dx / d, t = perp(n);
-        const double la = p.r[a] - 0.5 * delta, lb = p.r[b] - 0.5 * delta;
+        const contact_pair g = contact_pair::at(dx, d, p.r[a], p.r[b], reach - d);
+        const double delta = g.delta;
         auto s = c.s;
         const contact::force f = law.update(s, delta, 0.0, 0.0);  // kn, ks at x(n)
         if (record) strain_contacts += law.strain_energy(c.s, delta);
         if (!known) {
           // First level of a pair that is already loaded: its normal energy and the
           // trapezoid's share of its first force (the tangential spring starts from rest).
-          formation += law.strain_energy(rest, delta) + 0.5 * dt * f.fn * n.dot(u[b] - u[a]);
+          formation += law.strain_energy(rest, delta) + 0.5 * dt * f.fn * g.n.dot(u[b] - u[a]);
         }
         if constexpr (accounted) {
-          const double vs = (u[b] - u[a]).dot(t) - la * w0(a) - lb * w0(b);
+          const double vs = g.shear_rate(u[b] - u[a], w0(a), w0(b));
           const contact::tangential_energy e = law.tangential_work(s0, f0, c.s, f, vs, dt);
           friction += e.dissipated;
           stiffness += e.created;
@@ -518,12 +509,12 @@ private:
         if constexpr (M::damper::viscous) {
           const auto& dmp = sim.law.damper;
           const double mij = damping::pair_mass(p.mass(a), p.mass(b));
-          dashpot(dmp.coefficient(mij, f.kn), dt, -n.dot(u[a]), -n.dot(u1[a]), n.dot(u[b]),
-                  n.dot(u1[b]), damp_c, damp_h);
+          dashpot(dmp.coefficient(mij, f.kn), dt, g.normal_part_a(u[a]), g.normal_part_a(u1[a]),
+                  g.normal_part_b(u[b]), g.normal_part_b(u1[b]), damp_c, damp_h);
           if constexpr (M::tangential)
-            dashpot(dmp.coefficient(mij, f.ks), dt, -t.dot(u[a]) - la * w0(a),
-                    -t.dot(u1[a]) - la * w1(a), t.dot(u[b]) - lb * w0(b), t.dot(u1[b]) - lb * w1(b),
-                    damp_c, damp_h);
+            dashpot(dmp.coefficient(mij, f.ks), dt, g.shear_part_a(u[a], w0(a)),
+                    g.shear_part_a(u1[a], w1(a)), g.shear_part_b(u[b], w0(b)),
+                    g.shear_part_b(u1[b], w1(b)), damp_c, damp_h);
         }
       }
 
@@ -539,15 +530,15 @@ private:
         const contact::force f0 = known ? wall_prev_[q].f : contact::force{};
         boundary::platen wall = st.walls[c.wall];  // velocity: the one of this step
         wall.point = wall_[c.wall];                // p(n)
-        const double delta = p.r[i] - wall.distance(x[i]);
-        if (!(delta > 0)) {
+        const wall_pair g = wall_pair::at(wall, x[i], p.r[i]);
+        const double delta = g.delta;
+        if (!g.touching()) {
           if constexpr (accounted)
             if (known) friction += law.wall_opening_energy(s0, f0);
           next_wall_.push_back({key, rest, {}});
           continue;
         }
-        const vec2 n = wall.normal, t = perp(n);
-        const double l = p.r[i] - delta;
+        const vec2 &n = g.n, &t = g.t;
         auto s = c.s;
         const contact::force f = law.update_wall(s, wall, delta, 0.0, 0.0);
         if (record) strain_contacts += law.wall_strain_energy(c.s, delta);
@@ -559,7 +550,7 @@ private:
         double fs1 = 0;
         if constexpr (accounted) {
           fs1 = law.wall_tangential_force(c.s);
-          const double vs = (u[i] - wall.velocity).dot(t) - l * w0(i);
+          const double vs = g.shear_rate(u[i], wall.velocity, w0(i));
           const contact::tangential_energy e = law.wall_tangential_work(s0, f0, c.s, f, vs, dt);
           friction += e.dissipated;
           stiffness += e.created;
@@ -569,12 +560,13 @@ private:
         if constexpr (M::damper::viscous) {
           const auto& dmp = sim.law.damper;
           const double m2 = damping::pair_mass(p.mass(i), INFINITY);  // eq 8 on a platen: 2 m
-          felt += wall_dashpot(dmp.coefficient(m2, f.kn), dt, n.dot(u[i]), n.dot(u1[i]),
-                               wall.velocity.dot(n), pc.dot(n), ph.dot(n), damp_c, damp_h) *
+          felt += wall_dashpot(dmp.coefficient(m2, f.kn), dt, g.normal_part(u[i]),
+                               g.normal_part(u1[i]), wall.velocity.dot(n), pc.dot(n), ph.dot(n),
+                               damp_c, damp_h) *
                   n;
           if constexpr (M::tangential)
-            felt += wall_dashpot(dmp.coefficient(m2, f.ks), dt, t.dot(u[i]) - l * w0(i),
-                                 t.dot(u1[i]) - l * w1(i), wall.velocity.dot(t), pc.dot(t),
+            felt += wall_dashpot(dmp.coefficient(m2, f.ks), dt, g.shear_part(u[i], w0(i)),
+                                 g.shear_part(u1[i], w1(i)), wall.velocity.dot(t), pc.dot(t),
                                  ph.dot(t), damp_c, damp_h) *
                     t;
         }

@@ -228,21 +228,14 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
     wb = gather_lanes(om, b, std::make_index_sequence<W>{});
   }
   const T dx = xbx - xax, dy = xby - xay;
-  const T d2 = dx * dx + dy * dy;
-  const T d = sqrt_lanes(d2);
-  const T inv_d = 1.0 / d;
-  const T nx = dx * inv_d, ny = dy * inv_d;
-  const T h = 0.5 * d;
-  const T na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
-  const T ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
-  const T vs = tb - ta - h * (wa + wb), dw = wb - wa;
+  bond_pair<T> k;
+  bond_pair_at(dx, dy, sqrt_lanes(dx * dx + dy * dy), vax, vay, vbx, vby, wa, wb, k);
   typename Law::state_type* s[W];
   for (std::size_t i = 0; i < W; ++i) s[i] = &g[i].s;
   typename Law::template lanes<T> l;
   law.template gather<T, W>(s, l);
-  const bond::lane_kinematics<T> k{d, vs, dw};
   bond::lane_force<T> fr;
-  law.template update_lanes<T>(l, k, dt, fr);
+  law.template update_lanes<T>(l, bond::lane_kinematics<T>{k.d, k.vs, k.dw}, dt, fr);
   bond_mask broke;
   law.template fails_lanes<T>(std::as_const(l), std::as_const(fr), broke);
   if (any_lane(broke)) [[unlikely]]
@@ -261,7 +254,7 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
   if constexpr (Viscous)
     for (std::size_t i = 0; i < W; ++i) cn[i] = g[i].c.cn, cs[i] = g[i].c.cs;
   bond_terms<T> o;
-  bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fr.fn, fr.fs, fr.m, cn, cs, o);
+  bond_loads<Viscous, Implicit>(k, fr.fn, fr.fs, fr.m, cn, cs, o);
   scatter_group<Rot, Implicit>(o, a, b, f, tq, blk);
   return true;
 }
@@ -291,35 +284,30 @@ template <bool Rot, bool Viscous, bool Implicit, class Law, class Rec>
       }
     }
 #endif
-    // One bond. Plain scalars: Eigen's 2-vectors cost shuffles here. The pair order a < b and
+    // One bond, on plain scalars (Eigen's 2-vectors cost shuffles here). The pair order a < b and
     // the chunk's bond range (a in [lo, hi)) are invariants of the caller, so only b is checked.
     auto& bd = bonds[q];
     const index_t a = bd.a, b = bd.b;
     if (b >= limit) [[unlikely]]
       return q;
-    const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
-    const double d = std::sqrt(dx * dx + dy * dy);
-    const double inv_d = 1.0 / d;
-    const double nx = dx * inv_d, ny = dy * inv_d;  // n; t = perp(n) = (-ny, nx)
-    const double vax = v[a].x(), vay = v[a].y(), vbx = v[b].x(), vby = v[b].y();
-    const double h = 0.5 * d;  // lever of the bond's contact point (eq 2)
     double wa = 0, wb = 0;
     if constexpr (Rot) wa = om[a], wb = om[b];
-    const double na = nx * vax + ny * vay, nb = nx * vbx + ny * vby;
-    const double ta = nx * vay - ny * vax, tb = nx * vby - ny * vbx;
-    const bond::kinematics k{vec2(nx, ny), d, nb - na, tb - ta - h * (wa + wb), wb - wa};
-    const bond::force fr = law.update(bd.s, k, dt);
+    const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
+    bond_pair<double> k;
+    bond_pair_at(dx, dy, std::sqrt(dx * dx + dy * dy), v[a].x(), v[a].y(), v[b].x(), v[b].y(), wa,
+                 wb, k);
+    const bond::force fr = law.update(bd.s, kinematics_of(k), dt);
     // The one breakage test of the contract (bond::BondLaw): the bond breaks exactly when it
     // gives a crack, and that crack is the one recorded.
     std::optional<bond::crack> c = law.check_failure(std::as_const(bd.s), fr);
     if (c) [[unlikely]] {
-      *ev = {d, nx, ny, fr, *c};
+      *ev = {k.d, k.nx, k.ny, fr, *c};
       return q;
     }
     double cn = 0, cs = 0;
     if constexpr (Viscous) cn = bd.c.cn, cs = bd.c.cs;
     bond_terms<double> o;
-    bond_loads<Viscous, Implicit>(nx, ny, h, na, nb, ta, tb, wa, wb, fr.fn, fr.fs, fr.m, cn, cs, o);
+    bond_loads<Viscous, Implicit>(k, fr.fn, fr.fs, fr.m, cn, cs, o);
     scatter_bond<Rot, Implicit>(o, 0, a, b, f, tq, blk);
     ++q;
   }

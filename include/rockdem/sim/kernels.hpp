@@ -6,6 +6,7 @@
 #include "rockdem/core/lanes.hpp"
 #include "rockdem/damping/critical_viscous.hpp"
 #include "rockdem/sim/neighbors.hpp"
+#include "rockdem/sim/pair_kinematics.hpp"
 #include "rockdem/sim/simulation.hpp"
 
 #include <algorithm>
@@ -20,31 +21,30 @@ namespace rockdem {
 
 namespace detail {
 
-/// @brief A dashpot between a and b with coefficient c, Jacobians (ga, gra) and (gb, grb), and
-/// the current contributions wa = ga . u_a, wb = gb . u_b to its relative velocity: its force at
-/// the current velocities, and with implicit damping its own blocks c g g^T (the integrator
-/// takes each particle's own part at the new velocity, integrate/leapfrog.hpp).
+/// @brief A dashpot between a and b with coefficient c along Jacobian g, given the current
+/// parts wa = g_a . u_a and wb = g_b . u_b of its relative velocity: its force at the current
+/// velocities, and with implicit damping its own blocks c g g^T (the integrator takes each
+/// particle's own part at the new velocity, integrate/leapfrog.hpp).
 template <class M>
-inline void add_dashpot(scratch<M>& w, const typename M::damper&, index_t a, const vec2& ga,
-                        double gra, index_t b, const vec2& gb, double grb, double c, double wa,
-                        double wb) {
+inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const pair_jacobian& g, double c,
+                        double wa, double wb) {
   auto& l = w.load;
-  l.add(a, -c * (wa + wb), ga, gra);
-  l.add(b, -c * (wa + wb), gb, grb);
+  l.add(a, -c * (wa + wb), g.ga, g.gra);
+  l.add(b, -c * (wa + wb), g.gb, g.grb);
   if constexpr (M::implicit_damping) {
-    l.add_block(a, c, ga, gra);
-    l.add_block(b, c, gb, grb);
+    l.add_block(a, c, g.ga, g.gra);
+    l.add_block(b, c, g.gb, g.grb);
   }
 }
 
-/// @brief A one-sided dashpot between particle p and a platen whose motion adds `wwall` to the
-/// relative velocity.
+/// @brief A one-sided dashpot between particle p and a platen along Jacobian g (its particle
+/// side), the particle's part wp and the platen's part `wwall` of the relative velocity.
 template <class M>
-inline void add_wall_dashpot(scratch<M>& w, index_t p, const vec2& g, double gr, double c,
+inline void add_wall_dashpot(scratch<M>& w, index_t p, const pair_jacobian& g, double c,
                              double wp, double wwall) {
   auto& l = w.load;
-  l.add(p, -c * (wp + wwall), g, gr);
-  if constexpr (M::implicit_damping) l.add_block(p, c, g, gr);
+  l.add(p, -c * (wp + wwall), g.ga, g.gra);
+  if constexpr (M::implicit_damping) l.add_block(p, c, g.ga, g.gra);
 }
 
 template <class M>
@@ -69,25 +69,22 @@ struct bond_terms {
   T bxx, bxy, byy, bxw, byw, bww;
 };
 
-/// @brief The loads of one bond (or of W bonds, lane by lane) from its spring forces (fn, fs, m)
-/// and, with a viscous damper, its dashpots cn, cs at the current velocities (eq 6-7). na, nb,
-/// ta, tb are the normal and tangential velocities of a and b, wa, wb their spins.
-/// Springs along their Jacobians (bond/kinematics.hpp): g_n = (-n, 0 | n, 0),
-/// g_s = (-t, -h | t, -h), g_theta = (0, -1 | 0, 1).
+/// @brief The loads of one bond (or of W bonds, lane by lane) in frame k from its spring forces
+/// (fn, fs, m) and, with a viscous damper, its dashpots cn, cs at the current velocities (eq 6-7),
+/// along the bond's Jacobians (sim/pair_kinematics.hpp).
 template <bool Viscous, bool Implicit, class T>
-[[gnu::always_inline]] inline void bond_loads(const T& nx, const T& ny, const T& h, const T& na,
-                                              const T& nb, const T& ta, const T& tb, const T& wa,
-                                              const T& wb, const T& fn, const T& fs, const T& m,
-                                              const T& cn, const T& cs, bond_terms<T>& o) {
+[[gnu::always_inline]] inline void bond_loads(const bond_pair<T>& k, const T& fn, const T& fs,
+                                              const T& m, const T& cn, const T& cs,
+                                              bond_terms<T>& o) {
+  const T &nx = k.nx, &ny = k.ny, &h = k.h;
   o = bond_terms<T>{};
   T Fa_n = -fn, Fa_t = -fs, Fb_n = fn, Fb_t = fs;
   o.ta = -h * fs - m;
   o.tb = -h * fs + m;
   if constexpr (Viscous) {
-    const T sa = -ta - h * wa, sb = tb - h * wb;  // shear parts of a and b
     // With implicit damping the integrator takes each particle's own part at the new velocity
     // through its block.
-    const T wn = nb - na, ws = sa + sb;
+    const T wn = k.vn, ws = k.sa + k.sb;
     Fa_n += cn * wn;
     Fb_n -= cn * wn;
     Fa_t += cs * ws;
@@ -289,24 +286,21 @@ void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std:
         auto& p = sim.st.particles;
         auto& w = sim.work;
         const double d = std::sqrt(d2);
-        const double delta = reach - d;
-        const vec2 n = dx / d;
-        const vec2 t = perp(n);
-        const double la = r[a] - 0.5 * delta, lb = r[b] - 0.5 * delta;
-        const vec2 dv = p.v[b] - p.v[a];
+        const contact_pair k = contact_pair::at(dx, d, r[a], r[b], reach - d);
+        const vec2 &n = k.n, &t = k.t;
         const double wa = p.omega(a), wb = p.omega(b);
-        const double vs = M::tangential ? dv.dot(t) - la * wa - lb * wb : 0.0;
-        const contact::force f = law.update(c.s, delta, vs, sim.dt);
-        w.load.add(a, 1.0, -f.fn * n - f.fs * t, -la * f.fs);
-        w.load.add(b, 1.0, f.fn * n + f.fs * t, -lb * f.fs);
+        const double vs = M::tangential ? k.shear_rate(p.v[b] - p.v[a], wa, wb) : 0.0;
+        const contact::force f = law.update(c.s, k.delta, vs, sim.dt);
+        w.load.add(a, 1.0, -f.fn * n - f.fs * t, -k.la * f.fs);
+        w.load.add(b, 1.0, f.fn * n + f.fs * t, -k.lb * f.fs);
         if constexpr (M::damper::viscous) {
           const double mij = detail::pair_mass_of<M>(p, a, b);
           const auto& dmp = sim.law.damper;
-          detail::add_dashpot<M>(w, dmp, a, -n, 0.0, b, n, 0.0, dmp.coefficient(mij, f.kn),
-                                 -p.v[a].dot(n), p.v[b].dot(n));
+          detail::add_dashpot<M>(w, a, b, k.normal_jacobian(), dmp.coefficient(mij, f.kn),
+                                 k.normal_part_a(p.v[a]), k.normal_part_b(p.v[b]));
           if constexpr (M::tangential)
-            detail::add_dashpot<M>(w, dmp, a, -t, -la, b, t, -lb, dmp.coefficient(mij, f.ks),
-                                   -p.v[a].dot(t) - la * wa, p.v[b].dot(t) - lb * wb);
+            detail::add_dashpot<M>(w, a, b, k.shear_jacobian(), dmp.coefficient(mij, f.ks),
+                                   k.shear_part_a(p.v[a], wa), k.shear_part_b(p.v[b], wb));
         }
       }
     }
@@ -331,38 +325,36 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
       auto& c = st.wall_contacts[k];
       const boundary::platen& wall = st.walls[c.wall];
       const index_t i = c.p;
-      const double delta = p.r[i] - wall.distance(p.x[i]);
+      const wall_pair g = wall_pair::at(wall, p.x[i], p.r[i]);
       auto& term = w.wall[k];
-      term.touching = delta > 0;
-      if (!(delta > 0)) {
+      term.touching = g.touching();
+      if (!g.touching()) {
         law.reset_wall(c.s);
         continue;
       }
-      const vec2 n = wall.normal;
-      const vec2 t = perp(n);
-      const double l = p.r[i] - delta;
-      const vec2 dv = p.v[i] - wall.velocity;
+      const vec2 &n = g.n, &t = g.t;
       const double wi = p.omega(i);
-      const double vs = M::tangential ? dv.dot(t) - l * wi : 0.0;
-      const contact::force f = law.update_wall(c.s, wall, delta, vs, dt);
+      const double vs = M::tangential ? g.shear_rate(p.v[i], wall.velocity, wi) : 0.0;
+      const contact::force f = law.update_wall(c.s, wall, g.delta, vs, dt);
       const vec2 spring = f.fn * n + f.fs * t;
-      w.load.add(i, 1.0, spring, -l * f.fs);
+      w.load.add(i, 1.0, spring, -g.l * f.fs);
       term.spring = spring;
       double cn = 0, cs = 0;
       if constexpr (M::damper::viscous) {
         const auto& dmp = sim.law.damper;
         const double m = damping::pair_mass(p.mass(i), INFINITY);  // eq 8, rigid wall: 2 m
         cn = dmp.coefficient(m, f.kn);
-        detail::add_wall_dashpot<M>(w, i, n, 0.0, cn, p.v[i].dot(n), -wall.velocity.dot(n));
+        detail::add_wall_dashpot<M>(w, i, g.normal_jacobian(), cn, g.normal_part(p.v[i]),
+                                    -wall.velocity.dot(n));
         if constexpr (M::tangential) {
           cs = dmp.coefficient(m, f.ks);
-          detail::add_wall_dashpot<M>(w, i, t, -l, cs, p.v[i].dot(t) - l * wi,
+          detail::add_wall_dashpot<M>(w, i, g.shear_jacobian(), cs, g.shear_part(p.v[i], wi),
                                       -wall.velocity.dot(t));
         }
       }
       term.cn = cn;
       term.cs = cs;
-      term.lever = l;
+      term.lever = g.l;
     }
   }
 }

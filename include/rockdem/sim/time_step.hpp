@@ -16,6 +16,7 @@
 ///   c_max the largest eigenvalue of M^{-1/2} C M^{-1/2} (a lower, safe estimate);
 /// - local or no damping: 2 / omega_max.
 
+#include "rockdem/sim/pair_kinematics.hpp"
 #include "rockdem/sim/simulation.hpp"
 
 #include <algorithm>
@@ -46,8 +47,9 @@ struct dof_vector {
   }
 };
 
-/// @brief For each stiffness (or dashpot) term k along Jacobians (ga, gb) of particles (a, b),
-/// calls visit(a, ga, gra, b, gb, grb, k); for one-sided wall terms b = a and gb = 0.
+/// @brief For each stiffness (or dashpot) term k along a pair's Jacobian g
+/// (sim/pair_kinematics.hpp) of particles (a, b), calls visit(a, b, g, k); for one-sided wall
+/// terms b = a and g's b side is zero.
 template <class M, class Visit>
 void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
   const auto& st = sim.st;
@@ -58,8 +60,7 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
     for (const auto& bd : st.bonds) {
       const vec2 dx = p.x[bd.b] - p.x[bd.a];
       const double d = dx.norm();
-      const vec2 n = dx / d, t = perp(n);
-      const double h = 0.5 * d;
+      const vec2 n = dx / d;
       double kn = law.normal_stiffness(bd.s), ks = law.shear_stiffness(bd.s),
              kt = law.rotational_stiffness(bd.s);
       if (damping) {
@@ -69,10 +70,10 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
           kt = 0;
         }
       }
-      visit(bd.a, -n, 0.0, bd.b, n, 0.0, kn);
+      visit(bd.a, bd.b, bond_normal_jacobian(n), kn);
       if constexpr (M::rotational) {
-        visit(bd.a, -t, -h, bd.b, t, -h, ks);
-        visit(bd.a, vec2(0, 0), -1.0, bd.b, vec2(0, 0), 1.0, kt);
+        visit(bd.a, bd.b, bond_shear_jacobian(n, d), ks);
+        visit(bd.a, bd.b, bond_rotation_jacobian(), kt);
       }
     }
   }
@@ -85,22 +86,21 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
       const vec2 dx = p.x[c.b] - p.x[c.a];
       const double d = dx.norm();
       const double ref = 0.5e-3 * (p.r[c.a] + p.r[c.b]);
-      const double delta = std::max(p.r[c.a] + p.r[c.b] - d, ref);
-      const vec2 n = dx / d, t = perp(n);
-      double k = law.tangent_stiffness(c.s, delta);
+      const contact_pair g =
+          contact_pair::at(dx, d, p.r[c.a], p.r[c.b], std::max(p.r[c.a] + p.r[c.b] - d, ref));
+      double k = law.tangent_stiffness(c.s, g.delta);
       if (damping) k = sim.law.damper.coefficient(mij(c.a, c.b), k);
-      visit(c.a, -n, 0.0, c.b, n, 0.0, k);
-      if constexpr (M::tangential)
-        visit(c.a, -t, -(p.r[c.a] - 0.5 * delta), c.b, t, -(p.r[c.b] - 0.5 * delta), k);
+      visit(c.a, c.b, g.normal_jacobian(), k);
+      if constexpr (M::tangential) visit(c.a, c.b, g.shear_jacobian(), k);
     }
     for (const auto& c : st.wall_contacts) {
       const auto& wall = st.walls[c.wall];
-      const double delta = std::max(p.r[c.p] - wall.distance(p.x[c.p]), 1e-3 * p.r[c.p]);
-      double k = law.wall_tangent_stiffness(c.s, delta);
+      const wall_pair g = wall_pair::at(
+          wall, p.r[c.p], std::max(p.r[c.p] - wall.distance(p.x[c.p]), 1e-3 * p.r[c.p]));
+      double k = law.wall_tangent_stiffness(c.s, g.delta);
       if (damping) k = sim.law.damper.coefficient(2.0 * p.mass(c.p), k);
-      const vec2 n = wall.normal, t = perp(n);
-      visit(c.p, n, 0.0, c.p, vec2(0, 0), 0.0, k);
-      if constexpr (M::tangential) visit(c.p, t, -(p.r[c.p] - delta), c.p, vec2(0, 0), 0.0, k);
+      visit(c.p, c.p, g.normal_jacobian(), k);
+      if constexpr (M::tangential) visit(c.p, c.p, g.shear_jacobian(), k);
     }
   }
 }
@@ -112,7 +112,9 @@ void apply_normalized(const simulation<M>& sim, bool damping, const dof_vector& 
   y.assign(x.t.size());
   for_each_term(
       sim, damping,
-      [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb, double k) {
+      [&](index_t a, index_t b, const pair_jacobian& g, double k) {
+        const auto &ga = g.ga, &gb = g.gb;
+        const double gra = g.gra, grb = g.grb;
         const double s = st[a] * ga.dot(x.t[a]) + sr[a] * gra * x.r[a] + st[b] * gb.dot(x.t[b]) +
                          sr[b] * grb * x.r[b];
         y.t[a] += (k * s * st[a]) * ga;
@@ -135,9 +137,9 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
   std::vector<double> row(3 * n, 0.0);
   for_each_term(
       sim, damping,
-      [&](index_t a, const vec2& ga, double gra, index_t b, const vec2& gb, double grb, double k) {
-        const double ea[3] = {st[a] * ga.x(), st[a] * ga.y(), sr[a] * gra};
-        const double eb[3] = {st[b] * gb.x(), st[b] * gb.y(), sr[b] * grb};
+      [&](index_t a, index_t b, const pair_jacobian& g, double k) {
+        const double ea[3] = {st[a] * g.ga.x(), st[a] * g.ga.y(), sr[a] * g.gra};
+        const double eb[3] = {st[b] * g.gb.x(), st[b] * g.gb.y(), sr[b] * g.grb};
         double sa = 0, sb = 0;
         for (int q = 0; q < 3; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
         for (int q = 0; q < 3; ++q) {
