@@ -300,6 +300,34 @@ static_assert(paper_model::rotational && paper_model::has_bonds && paper_model::
 static_assert(!model<bond::timoshenko_beam, contact::hertz_line<>,
                      damping::critical_viscous<damping::explicit_forward>>::implicit_damping);
 
+// --- the space: the stores take their types from the shape's dimension (core/space.hpp) ------
+static_assert(std::is_same_v<paper_model::space, space<2>>);
+static_assert(std::is_same_v<decltype(state<paper_model>::particles),
+                             particle_store<true, space<2>>>);
+static_assert(std::is_same_v<decltype(simulation<paper_model>{}.work.load.block)::value_type,
+                             space<2>::block>);
+static_assert(supported_dimension<2> && !supported_dimension<3>);
+// A space the engine does not step, written here: the particle store and the loads take its
+// vector, spin and block types (exercised at run time below).
+struct probe_block3 {
+  double trace = 0;
+  template <bool Rotational>
+  void add(double c, const Eigen::Vector3d& gt, const Eigen::Vector3d& gr) {
+    trace += c * gt.squaredNorm() + (Rotational ? c * gr.squaredNorm() : 0.0);
+  }
+};
+struct probe_space3 {
+  static constexpr int dimension = 3;
+  using vector = Eigen::Vector3d;
+  using angle = Eigen::Vector3d;  // a rotation vector
+  using spin = Eigen::Vector3d;
+  using block = probe_block3;
+};
+static_assert(std::is_same_v<decltype(particle_store<true, probe_space3>::x)::value_type,
+                             Eigen::Vector3d>);
+static_assert(std::is_same_v<decltype(particle_store<true, probe_space3>::rot.omega)::value_type,
+                             Eigen::Vector3d>);
+
 }  // namespace rockdem_concept_probes
 
 using namespace rockdem_concept_probes;
@@ -313,4 +341,32 @@ TEST_CASE("zero-cost layouts of a frictionless, bondless scene") {
           << sizeof(contact_record<granular>) << ", Coulomb " << sizeof(contact_record<frictional>)
           << "; particle_store<false> " << sizeof(particle_store<false>) << ", <true> "
           << sizeof(particle_store<true>));
+}
+
+TEST_CASE("the particle store and the loads take their types from the space") {
+  loads<true, true, probe_space3> l;
+  l.reset(3);
+  CHECK(l.f[2] == Eigen::Vector3d::Zero());
+  CHECK(l.torque[2] == Eigen::Vector3d::Zero());
+  l.add(1, 2.0, Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, 0.5));
+  CHECK(l.f[1] == Eigen::Vector3d(2, 0, 0));
+  CHECK(l.torque[1] == Eigen::Vector3d(0, 0, 1));
+  l.add_block(1, 3.0, Eigen::Vector3d(1, 2, 0), Eigen::Vector3d(0, 0, 1));
+  CHECK(l.block[1].trace == doctest::Approx(3.0 * 5 + 3.0 * 1));
+  l.zero(0, 3);
+  CHECK(l.f[1] == Eigen::Vector3d::Zero());
+  CHECK(l.block[1].trace == 0.0);
+  particle_store<false, probe_space3> p;
+  p.x.assign(2, Eigen::Vector3d(1, 2, 3));
+  CHECK(p.omega(0) == Eigen::Vector3d::Zero());
+  // The plane's loads: a block from a dashpot along (g_t, g_r), in float.
+  loads<true, true> q;
+  q.reset(1);
+  q.add_block(0, 2.0, vec2(1, 2), -0.5);
+  CHECK(q.block[0].xx == 2.0f);
+  CHECK(q.block[0].xy == 4.0f);
+  CHECK(q.block[0].yy == 8.0f);
+  CHECK(q.block[0].xw == -1.0f);
+  CHECK(q.block[0].yw == -2.0f);
+  CHECK(q.block[0].ww == 0.5f);
 }

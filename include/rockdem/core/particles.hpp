@@ -2,6 +2,7 @@
 /// @file
 /// @brief Particle data, structure of arrays, and the per-step loads the force passes produce.
 
+#include "rockdem/core/space.hpp"
 #include "rockdem/core/types.hpp"
 
 #include <algorithm>
@@ -12,62 +13,62 @@
 
 namespace rockdem {
 
-/// @brief Rotational degrees of freedom, present only when a law needs them.
-template <bool Rotational>
+/// @brief Rotational degrees of freedom, present only when a law needs them, typed from the
+/// space (core/space.hpp).
+template <bool Rotational, class Space = space<2>>
 struct rotation_fields {
-  std::vector<double> theta;        ///< rotation, rad
-  std::vector<double> omega;        ///< angular velocity, rad/s
-  std::vector<double> inv_inertia;  ///< 1 / I, 1/(kg m)
+  std::vector<typename Space::angle> theta;  ///< rotation, rad
+  std::vector<typename Space::spin> omega;   ///< angular velocity, rad/s
+  std::vector<double> inv_inertia;           ///< 1 / I, 1/(kg m)
   bool operator==(const rotation_fields&) const = default;
 };
-template <>
-struct rotation_fields<false> {
+template <class Space>
+struct rotation_fields<false, Space> {
   bool operator==(const rotation_fields&) const = default;
 };
 
-/// @brief Particles as a structure of arrays. Positions and velocities are 2-vectors stored
+/// @brief Particles as a structure of arrays, typed from the space (core/space.hpp; the model's
+/// is the shape's, model<>::space). Positions and velocities are the space's vectors stored
 /// contiguously; indices are stable for the life of a simulation (gauges refer to them).
-template <bool Rotational>
+template <bool Rotational, class Space = space<2>>
 struct particle_store {
   static constexpr bool rotational = Rotational;
-  std::vector<vec2> x;           ///< centre, m
-  std::vector<vec2> v;           ///< velocity, m/s (leapfrog: at the half step)
+  using space_type = Space;
+  using vector_type = typename Space::vector;
+  std::vector<vector_type> x;    ///< centre, m
+  std::vector<vector_type> v;    ///< velocity, m/s (leapfrog: at the half step)
   std::vector<double> r;         ///< radius, m
   std::vector<double> inv_mass;  ///< 1 / m, m/kg (per unit thickness)
-  [[no_unique_address]] rotation_fields<Rotational> rot;
+  [[no_unique_address]] rotation_fields<Rotational, Space> rot;
 
   std::size_t size() const { return x.size(); }
   double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
-  double omega(std::size_t i) const {
+  typename Space::spin omega(std::size_t i) const {
     if constexpr (Rotational)
       return rot.omega[i];
     else
-      return 0.0;
+      return zero_of<typename Space::spin>();
   }
   bool operator==(const particle_store&) const = default;
 };
 
-/// @brief The symmetric 3x3 (force, torque) damping block of one particle: the sum over its
-/// dashpots of c g g^T, g = (g_t, g_r) being the dashpot's Jacobian on this particle. Stored as
-/// float: it only scales the implicit part of the dashpots (a relative rounding of 6e-8 in the
-/// damping, never in the springs), and halves the largest per-particle scratch array.
-struct damping_block {
-  float xx = 0, xy = 0, yy = 0, xw = 0, yw = 0, ww = 0;
-};
-
-/// @brief Loads accumulated during one step (scratch, not part of the state).
-template <bool Rotational, bool Implicit>
+/// @brief Loads accumulated during one step (scratch, not part of the state), typed from the
+/// space as the particle store is.
+template <bool Rotational, bool Implicit, class Space = space<2>>
 struct loads {
   static constexpr bool rotational = Rotational;
   static constexpr bool implicit = Implicit;
-  std::vector<vec2> f;               ///< force, N/m
-  std::vector<double> torque;        ///< N m/m (empty when not rotational)
-  std::vector<damping_block> block;  ///< empty unless dashpots are implicit
+  using space_type = Space;
+  using vector_type = typename Space::vector;
+  using block_type = typename Space::block;
+  std::vector<vector_type> f;                ///< force, N/m
+  std::vector<typename Space::spin> torque;  ///< N m/m (empty when not rotational)
+  std::vector<block_type> block;            ///< empty unless dashpots are implicit
 
   void reset(std::size_t n) {
-    f.assign(n, vec2::Zero());
-    if constexpr (Rotational) torque.assign(n, 0.0);
-    if constexpr (Implicit) block.assign(n, damping_block{});
+    f.assign(n, zero_of<vector_type>());
+    if constexpr (Rotational) torque.assign(n, zero_of<typename Space::spin>());
+    if constexpr (Implicit) block.assign(n, block_type{});
   }
   /// @brief Size for n particles without clearing (the step clears chunk by chunk).
   void resize(std::size_t n) {
@@ -84,31 +85,24 @@ struct loads {
                   "loads::zero clears doubles and floats by memset: IEEE 754 needed");
     if (end <= begin) return;
     const std::size_t n = end - begin;
-    std::memset(static_cast<void*>(f.data() + begin), 0, n * sizeof(vec2));
-    if constexpr (Rotational) std::memset(torque.data() + begin, 0, n * sizeof(double));
+    std::memset(static_cast<void*>(f.data() + begin), 0, n * sizeof(vector_type));
+    if constexpr (Rotational)
+      std::memset(static_cast<void*>(torque.data() + begin), 0,
+                  n * sizeof(typename Space::spin));
     if constexpr (Implicit)
       // cppcheck-suppress memsetClassFloat ; IEEE 754 floats, asserted above
-      std::memset(static_cast<void*>(block.data() + begin), 0, n * sizeof(damping_block));
+      std::memset(static_cast<void*>(block.data() + begin), 0, n * sizeof(block_type));
   }
 
   /// @brief Apply a generalized force s * (g_t, g_r) to particle i.
-  void add(std::size_t i, double s, const vec2& gt, double gr) {
+  void add(std::size_t i, double s, const vector_type& gt, const typename Space::spin& gr) {
     f[i] += s * gt;
     if constexpr (Rotational) torque[i] += s * gr;
   }
-  /// @brief A dashpot's implicit part c g g^T on particle i.
-  void add_block(std::size_t i, double c, const vec2& gt, double gr) {
-    if constexpr (Implicit) {
-      damping_block& b = block[i];
-      b.xx = static_cast<float>(b.xx + c * gt.x() * gt.x());
-      b.xy = static_cast<float>(b.xy + c * gt.x() * gt.y());
-      b.yy = static_cast<float>(b.yy + c * gt.y() * gt.y());
-      if constexpr (Rotational) {
-        b.xw = static_cast<float>(b.xw + c * gt.x() * gr);
-        b.yw = static_cast<float>(b.yw + c * gt.y() * gr);
-        b.ww = static_cast<float>(b.ww + c * gr * gr);
-      }
-    }
+  /// @brief A dashpot's implicit part c g g^T on particle i (the space's block adds it).
+  void add_block(std::size_t i, double c, const vector_type& gt,
+                 const typename Space::spin& gr) {
+    if constexpr (Implicit) block[i].template add<Rotational>(c, gt, gr);
   }
 };
 

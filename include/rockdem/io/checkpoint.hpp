@@ -122,8 +122,8 @@ struct is_array<std::array<T, N>> : std::true_type {};
 
 template <class T>
 struct is_particle_store : std::false_type {};
-template <bool R>
-struct is_particle_store<particle_store<R>> : std::true_type {};
+template <bool R, class S>
+struct is_particle_store<particle_store<R, S>> : std::true_type {};
 
 template <class T>
 struct is_state : std::false_type {};

@@ -48,7 +48,8 @@ inline void add_wall_dashpot(scratch<M>& w, index_t p, const pair_jacobian& g, d
 }
 
 template <class M>
-inline double pair_mass_of(const particle_store<M::rotational>& p, index_t a, index_t b) {
+inline double pair_mass_of(const particle_store<M::rotational, typename M::space>& p, index_t a,
+                           index_t b) {
   return damping::pair_mass(p.mass(a), p.mass(b));
 }
 

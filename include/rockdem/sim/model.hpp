@@ -7,6 +7,7 @@
 #include "rockdem/bond/timoshenko_beam.hpp"
 #include "rockdem/contact/concepts.hpp"
 #include "rockdem/contact/hertz_line.hpp"
+#include "rockdem/core/space.hpp"
 #include "rockdem/damping/concepts.hpp"
 #include "rockdem/damping/critical_viscous.hpp"
 #include "rockdem/integrate/concepts.hpp"
@@ -16,10 +17,6 @@
 #include "rockdem/shape/disk.hpp"
 
 namespace rockdem {
-
-/// @brief The dimensions the engine steps: 2 (disks). A shape's `dimension` is checked against it
-/// by model<>.
-constexpr bool supported_dimension(int d) { return d == 2; }
 
 /// @brief The policies of a scene. The defaults are the paper's model: Timoshenko three-spring
 /// bonds, 2D Hertz contacts with Coulomb friction, critical viscous damping, leapfrog, a crack
@@ -37,9 +34,10 @@ constexpr bool supported_dimension(int d) { return d == 2; }
 template <bond::BondLaw Bond = bond::timoshenko_beam,
           contact::ContactLaw Contact = contact::hertz_line<>,
           damping::Damper Damper = damping::critical_viscous<>,
-          integrate::Integrator Integrator = integrate::leapfrog, class Log = observe::crack_log,
+          class Integrator = integrate::leapfrog, class Log = observe::crack_log,
           shape::Shape Shape = shape::disk>
-  requires(supported_dimension(Shape::dimension))
+  requires supported_dimension<Shape::dimension> &&
+           integrate::Integrator<Integrator, rockdem::space<Shape::dimension>>
 struct model {
   using bond_law = Bond;
   using contact_law = Contact;
@@ -47,6 +45,9 @@ struct model {
   using integrator = Integrator;
   using log_type = Log;
   using shape = Shape;
+  /// @brief The types of positions, velocities, rotations and damping blocks (core/space.hpp),
+  /// from the shape's dimension.
+  using space = rockdem::space<Shape::dimension>;
   static constexpr bool rotational = Bond::uses_rotation || Contact::uses_rotation;
   static constexpr bool has_bonds = Bond::has_bonds;
   static constexpr bool has_contacts = Contact::has_contacts;

@@ -251,14 +251,15 @@ namespace detail {
 // Whether model M's integrator updates ranges (integrate::RangeIntegrator), on M's layout.
 template <class M>
 concept range_integrator =
-    integrate::RangeIntegrator<typename M::integrator, M::rotational, M::implicit_damping>;
+    integrate::RangeIntegrator<typename M::integrator, M::rotational, M::implicit_damping,
+                               typename M::space>;
 
 /// @brief A range integrator's update of [first, last), told whether it may run AVX2 copies of
 /// its loops where it has them (leapfrog: integrate/leapfrog_group.inl).
 template <class I, class P, class L>
 integrate::update_report advance_range(const settings& config, P& p, L& l, double dt, double alpha,
                                        std::size_t first, std::size_t last) {
-  if constexpr (integrate::LaneIntegrator<I, P::rotational, L::implicit>)
+  if constexpr (integrate::LaneIntegrator<I, P::rotational, L::implicit, typename P::space_type>)
     return I::advance(p, l, dt, alpha, first, last, use_avx2_lanes(config));
   else
     return I::advance(p, l, dt, alpha, first, last);

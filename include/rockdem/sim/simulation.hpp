@@ -64,7 +64,7 @@ struct empty_list {
 /// reproduces the original run bit for bit (the radial-strain controller rolls back on this).
 template <class M>
 struct state {
-  particle_store<M::rotational> particles;
+  particle_store<M::rotational, typename M::space> particles;
   [[no_unique_address]] std::conditional_t<M::has_bonds, std::vector<bond_record<M>>, empty_list>
       bonds;
   [[no_unique_address]] std::conditional_t<M::has_contacts, std::vector<contact_record<M>>,
@@ -75,8 +75,8 @@ struct state {
       wall_contacts;
   std::vector<boundary::platen> walls;
   [[no_unique_address]] typename M::log_type log;
-  std::vector<vec2> x_at_rebuild;     ///< positions at the last neighbour rebuild
-  std::vector<vec2> wall_at_rebuild;  ///< platen points at the last rebuild
+  std::vector<typename M::space::vector> x_at_rebuild;     ///< positions at the last rebuild
+  std::vector<typename M::space::vector> wall_at_rebuild;  ///< platen points at the last rebuild
   double time = 0;                    ///< s
   std::uint64_t step = 0;
   std::uint64_t rebuilds = 0;
@@ -86,7 +86,7 @@ struct state {
 /// @brief Scratch reused every step; never part of a snapshot.
 template <class M>
 struct scratch {
-  loads<M::rotational, M::implicit_damping> load;
+  loads<M::rotational, M::implicit_damping, typename M::space> load;
   neighbor::cell_list cells;
   neighbor::exclusion excluded;
   neighbor::pair_list pairs;
