@@ -876,63 +876,115 @@ std::string document(const parameters& p, const results& r, const std::string& c
     << "![Fig 14a](img/repro-fig14-axial.svg) ![Fig 14b](img/repro-fig14-radial.svg)\n\n";
 
   // --- differences
-  const double dE = r.t2_axial.E() / (T3.E_axial * 1e9);
+  // One row per quantity where rockdem and the paper differ: both numbers, the difference, what
+  // explains it and how that explanation was tested ("untested" where it was not).
   d << "## Where rockdem differs from the paper, and why\n\n"
-    << "- **Table 2's parameters do not give Table 3 here.** On this packing they give E "
-    << pct(r.t2_axial.E(), T3.E_axial * 1e9) << ", UCS "
-    << pct(r.t2_axial.res.ucs, T3.ucs_axial * 1e6) << ", nu " << f(r.t2_axial.nu(), 3)
-    << " against " << f(T3.nu_axial, 3) << ", and a Brazilian "
-    << "strength " << pct(r.t2_brazilian, T3.brazilian * 1e6)
-    << " against the paper's axial-control and Brazilian results. The micro parameters are "
-       "properties of a packing, not of the rock: E scales with E_p (E / E_p = "
-    << f(r.t2_axial.E() / 146e9, 3) << " here against the paper's " << f(T3.E_axial / 146, 3)
-    << ", a factor " << f(dE, 2)
-    << "), and how much stiffer the assembly is depends on how many bonds each disk has and "
-       "how they are arranged, which the paper's packing (section 4.1, Fig 8) sets differently "
-       "from rockdem's constructive packing (mean coordination "
-    << f(a.stats.mean_coordination, 2) << ", porosity " << f(a.stats.porosity, 3)
-    << "; the paper does not report its own). The coordination accounts for E but not for nu "
-       "([packing-study.md](packing-study.md)): with a quarter of the bonds removed at random "
-       "(coordination 3.5) Table 2 gives the paper's E and UCS within 3%, but nu 0.395.";
-  if (r.paper_size > 0) {
-    const double e_ratio = r.paper_size_t2.E() / r.t2_axial.E();
-    const bool size_matters = std::abs(e_ratio - 1) > 0.1;
-    d << (size_matters ? " Part of it is the coarseness: at " : " It is not the coarseness: at ")
-      << r.paper_size_t2.stats.particles << " disks Table 2's parameters give E "
-      << f(r.paper_size_t2.E() / 1e9, 1) << " GPa and UCS " << f(r.paper_size_t2.res.ucs / 1e6, 1)
-      << " MPa, against " << f(r.t2_axial.E() / 1e9, 1) << " GPa and "
-      << f(r.t2_axial.res.ucs / 1e6, 1) << " MPa at " << a.stats.particles << " (E "
-      << pct(r.paper_size_t2.E(), r.t2_axial.E(), 1) << "; still "
-      << pct(r.paper_size_t2.E(), T3.E_axial * 1e9) << " from the paper's).";
+    << "| quantity | paper | rockdem | difference | explanation | how the explanation was tested "
+       "|\n|---|---|---|---|---|---|\n";
+  const auto diff_row = [&](const std::string& q, const std::string& paper, const std::string& ours,
+                            const std::string& diff, const std::string& why,
+                            const std::string& test) {
+    d << "| " << q << " | " << paper << " | " << ours << " | " << diff << " | " << why << " | "
+      << test << " |\n";
+  };
+  const std::string packing_why =
+      "the micro parameters are properties of a packing: how many bonds each disk has and how "
+      "they are arranged set E / E_p (" +
+      f(r.t2_axial.E() / 146e9, 3) + " here, " + f(T3.E_axial / 146, 3) +
+      " in the paper); rockdem's constructive packing has mean coordination " +
+      f(a.stats.mean_coordination, 2) + " and porosity " + f(a.stats.porosity, 3) +
+      ", the paper reports neither for its own (section 4.1)";
+  diff_row("E with Table 2's parameters (GPa)", f(T3.E_axial, 2), f(r.t2_axial.E() / 1e9, 2),
+           pct(r.t2_axial.E(), T3.E_axial * 1e9), packing_why,
+           "[packing-study.md](packing-study.md): a quarter of the bonds removed at random "
+           "(coordination 3.5) gives the paper's E and UCS within 3%");
+  diff_row("UCS with Table 2's parameters (MPa)", f(T3.ucs_axial, 1),
+           f(r.t2_axial.res.ucs / 1e6, 1), pct(r.t2_axial.res.ucs, T3.ucs_axial * 1e6),
+           "as E: the packing", "as E");
+  diff_row("nu with Table 2's parameters", f(T3.nu_axial, 3), f(r.t2_axial.nu(), 3),
+           (r.t2_axial.nu() >= T3.nu_axial ? "+" : "") + f(r.t2_axial.nu() - T3.nu_axial, 3),
+           "the arrangement of the bonds, not their number",
+           "the number: the packing with coordination 3.5 gives nu 0.395 "
+           "([packing-study.md](packing-study.md)); the arrangement: untested");
+  diff_row("Brazilian strength with Table 2's parameters (MPa)", f(T3.brazilian, 2),
+           f(r.t2_brazilian / 1e6, 2), pct(r.t2_brazilian, T3.brazilian * 1e6), "as E: the packing",
+           "untested");
+  if (r.paper_size > 0)
+    diff_row("E with Table 2's parameters at " + std::to_string(r.paper_size_t2.stats.particles) +
+                 " disks (GPa)",
+             f(T3.E_axial, 2), f(r.paper_size_t2.E() / 1e9, 2),
+             pct(r.paper_size_t2.E(), T3.E_axial * 1e9),
+             std::string(std::abs(r.paper_size_t2.E() / r.t2_axial.E() - 1) > 0.1
+                             ? "partly the coarseness"
+                             : "not the coarseness") +
+                 ": E at " + std::to_string(a.stats.particles) + " disks is " +
+                 f(r.t2_axial.E() / 1e9, 2) + " GPa",
+             "both sizes measured here");
+  diff_row("calibrated nu_p", "0.2 (Table 2)", f(cal.parameters.poissons_ratio, 3),
+           f(cal.parameters.poissons_ratio - 0.2, 3),
+           "with this packing no nu_p >= 0 gives the laboratory's nu: only stiffer shear springs "
+           "(ks / kn = 1 / (1 + 2.4 (1 + nu_p)), eq 10) bring nu down, and the tensile cracks "
+           "before 50% of the peak raise the secant nu of section 3.1",
+           "[calibration.md](calibration.md): with bonds that cannot break the paper-size "
+           "packing gives nu 0.295 at nu_p = 0, 0.322 at 0.2");
+  diff_row("calibrated tau_c / sigma_c", "4.08 (Table 2)", f(cal.parameters.strength_ratio(), 2),
+           pct(cal.parameters.strength_ratio(), 245.0 / 60.0),
+           "the Brazilian target needs a lower sigma_c against the tau_c that sets the UCS on "
+           "this packing",
+           cal.converged ? "the calibration meets all four targets with it (Table 3 above)"
+                         : "the calibration did not meet its targets (above)");
+  diff_row("UCS under radial control, against axial", pct(T3.ucs_radial, T3.ucs_axial, 1),
+           pct(b.res.ucs, a.res.ucs, 1), "-",
+           "the control's interval (" + std::to_string(b.interval) +
+               " steps; the paper: 20,000 of its smaller steps) and its radial strain rate",
+           "untested");
+  {
+    std::size_t followed = b.class_II() && !b.lost ? 1 : 0;
+    for (const auto& c : r.cases) followed += c.radial.class_II() && !c.radial.lost;
+    diff_row("radial control: cases along a followed Class II branch",
+             "all 5 (Fig 9b, 11b)", std::to_string(followed) + " of " +
+                 std::to_string(1 + r.cases.size()),
+             "-",
+             "after the peak the specimen collapses by itself, faster than the rollback can "
+             "correct: the gauge's radial strain cannot be brought back within its tolerance",
+             "[accuracy-cost.md](accuracy-cost.md), `fall_study` on 2,001 disks: with the "
+             "platen held still after the peak the specimen falls from 96% to 48% of the peak "
+             "in about 2,700 steps; a rollback started there has every 100-1,000 step interval "
+             "out of tolerance");
   }
-  d << "\n"
-    << "- **The calibrated parameters differ from Table 2**: E_p "
-    << f(cal.parameters.youngs_modulus / 1e9, 1) << " GPa, nu_p "
-    << f(cal.parameters.poissons_ratio, 3) << ", sigma_c "
-    << f(cal.parameters.tensile_strength / 1e6, 1) << " MPa, tau_c "
-    << f(cal.parameters.shear_strength / 1e6, 1) << " MPa (ratio "
-    << f(cal.parameters.strength_ratio(), 2)
-    << " against 4.08). The Poisson's ratio needs the largest change: with nu_p = 0.2 this "
-       "packing gives nu = "
-    << f(r.t2_axial.nu(), 3)
-    << ", and the secant nu of section 3.1 includes the dilatancy of the tensile cracks that "
-       "open before 50% of the peak, so that lowering sigma_c (needed for the Brazilian "
-       "strength) raises nu further; only stiffer shear springs (a smaller nu_p: ks / kn = 1 / "
-       "(1 + 2.4 (1 + nu_p)), eq 10) bring it down. A negative nu_p is a legitimate micro "
-       "parameter here (it only sets G of eq 12 and s of eq 21), but it is a sign that the "
-       "packing, not nu_p, is what differs.\n";
+  if (r.cases.size() >= 2) {
+    const auto& lo = r.cases.front();
+    const auto& hi = r.cases.back();
+    const double paper_rise = hi.paper->tensile / lo.paper->tensile;
+    const double rise = hi.tensile / lo.tensile;
+    diff_row("Table 4: tensile strength, ratio " + f(hi.paper->ratio, 0) + " against ratio " +
+                 f(lo.paper->ratio, 0),
+             "x" + f(paper_rise, 1), "x" + f(rise, 1), pct(rise, paper_rise),
+             "no explanation found", "untested");
+  }
+  diff_row("radial control: post-peak crack energy in the best band", "no band",
+           f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",
+           "the post-peak branch is not followed (the row above), so the cracks release their "
+           "energy as under axial control (" +
+               f(a.band.fraction, 2) + " in the best band)",
+           "untested");
   if (!r.seed_runs.empty()) {
     const lab::macro_statistics st = lab::statistics(r.seed_runs);
-    d << "- **Seeds.** Over " << r.seed_runs.size() << " packings the calibrated model's UCS "
-      << "varies by " << f(100 * st.deviation.ucs / st.mean.ucs, 1) << "% (one standard "
-      << "deviation), E by " << f(100 * st.deviation.youngs_modulus / st.mean.youngs_modulus, 1)
-      << "%, nu by " << f(st.deviation.poissons_ratio, 3) << " and the Brazilian strength by "
-      << f(100 * st.deviation.tensile_strength / st.mean.tensile_strength, 1)
-      << "%: differences from the paper smaller than that are not meaningful at this size.\n";
+    diff_row("seed spread of the calibrated model (one standard deviation): UCS, E, nu, "
+             "Brazilian strength",
+             "not reported (one packing)",
+             f(100 * st.deviation.ucs / st.mean.ucs, 1) + "%, " +
+                 f(100 * st.deviation.youngs_modulus / st.mean.youngs_modulus, 1) + "%, " +
+                 f(st.deviation.poissons_ratio, 3) + ", " +
+                 f(100 * st.deviation.tensile_strength / st.mean.tensile_strength, 1) + "%",
+             "-", "differences from the paper smaller than these are not meaningful at this size",
+             "measured over " + std::to_string(r.seed_runs.size()) + " packings");
   }
+  d << "\n";
+
   const bool follows =
       std::abs(b.res.ucs / a.res.ucs - 1) < 0.05 && std::abs(b.E() / a.E() - 1) < 0.03;
-  d << "- **Radial control.** rockdem's rollback revises the platen rate every " << b.interval
+  d << "**Radial control.** rockdem's rollback revises the platen rate every " << b.interval
     << " steps (the paper: 20,000 of its own, smaller, steps); under it the calibrated model's "
     << (follows ? "pre-peak curve follows the axial one" : "peak differs from the axial one")
     << " (UCS " << pct(b.res.ucs, a.res.ucs, 1) << ", E " << pct(b.E(), a.E(), 1) << "; paper "
@@ -966,9 +1018,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
       << b.interval
       << " steps) and the radial "
          "strain rate (0.1 /s) far above the laboratory's, which the paper does not give for its "
-         "model either.\n";
+         "model either.\n\n";
   }
-  d << "- **Shear bands.** Under axial control the post-peak crack energy "
+  d << "**Shear bands.** Under axial control the post-peak crack energy "
     << (a.band.band() ? "concentrates in a band" : "does not concentrate in one band") << " ("
     << f(a.band.fraction, 2) << " of it in the best band, " << f(a.band.uniform_fraction, 2)
     << " for an even spread, " << f(a.band.two_bands, 2) << " in two bands); under radial control "
@@ -977,10 +1029,10 @@ std::string document(const parameters& p, const results& r, const std::string& c
     << " times smaller. The paper reports a clear band under axial control and none under radial "
        "control, where the platen unloads the specimen and the cracks release little energy.\n\n";
 
-  d << "## Rerun\n\n```bash\nbash scripts/reproduce.sh                     # this page, "
-    << a.stats.particles
-    << " disks\nbash scripts/reproduce.sh --particles 9457     # the paper's size (hours on one "
-       "core)\nbuild/examples/reproduce --help               # every option\n```\n";
+  d << "## Rerun\n\n```bash\nbash scripts/reproduce.sh           # the paper's size: 9,457 "
+       "disks, every calibration on 5 packings, 2 simulations at a time\nbash "
+       "scripts/reproduce.sh --quick   # 2,000 disks, one packing: minutes\n"
+       "build/examples/reproduce --help     # every option\n```\n";
   return d.str();
 }
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Reproduces Shimizu et al. (2010) with rockdem: builds the `reproduce` example (Release) and runs
 # it at the paper's size (9,457 disks; every calibration fits the mean of 5 packing seeds, 2
-# simulations at a time), which calibrates the model to Table 1 and writes docs/reproduction.md
-# and docs/img/repro-*.svg (the raw data go to out/reproduce/). Extra arguments are passed to
+# simulations at a time; about 35 minutes on 2 cores), which calibrates the model to Table 1
+# and writes docs/reproduction.md and docs/img/repro-*.svg (the raw data go to
+# out/reproduce/). Extra arguments are passed to
 # `reproduce` (`--help` lists them all), except
 #
 #   --quick   a quick run, smaller than the paper's: 2,000 disks, each calibration on one packing
