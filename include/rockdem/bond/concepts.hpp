@@ -9,8 +9,10 @@
 #include "rockdem/bond/kinematics.hpp"
 
 #include <concepts>
+#include <cstring>
 #include <cstddef>
 #include <optional>
+#include <tuple>
 #include <utility>
 
 namespace rockdem::bond {
@@ -51,13 +53,39 @@ using lane_mask = decltype(std::declval<const V&>() <= std::declval<const V&>())
 
 /// @brief Lane i of v: v itself for a double.
 template <class V>
-inline double lane_of(const V& v, std::size_t i) {
+[[gnu::always_inline]] inline double lane_of(const V& v, std::size_t i) {
   if constexpr (std::same_as<V, double>) {
     (void)i;
     return v;
   } else {
     return v[i];
   }
+}
+
+/// @brief The members `fields...` of W bond states, each as one vector of W doubles (a float
+/// member widened) into the matching `out` vector: a lane law's gather. Bond by bond into plain
+/// arrays, then each vector copied whole, so that no vector is written lane by lane.
+template <std::size_t W, class S, class... T, class... F>
+[[gnu::always_inline]] inline void gather_fields(const S* const (&s)[W], std::tuple<T&...> out,
+                                                 F S::*... fields) {
+  static_assert(sizeof...(T) == sizeof...(F));
+  static_assert(((sizeof(T) == W * sizeof(double)) && ...));
+  constexpr std::size_t N = sizeof...(F);
+  double v[N][W]{};
+  for (std::size_t i = 0; i < W; ++i) {
+    std::size_t k = 0;
+    ((v[k++][i] = s[i]->*fields), ...);
+  }
+  [&]<std::size_t... K>(std::index_sequence<K...>) {
+    (std::memcpy(&std::get<K>(out), v[K], sizeof v[K]), ...);
+  }(std::make_index_sequence<N>{});
+}
+
+/// @brief Lane i of `in` back into the member `field` of state i, for each of the W states: a
+/// lane law's store, field by field.
+template <class T, std::size_t W, class S>
+[[gnu::always_inline]] inline void store_field(S* const (&s)[W], double S::*field, const T& in) {
+  for (std::size_t i = 0; i < W; ++i) s[i]->*field = lane_of(in, i);
 }
 
 /// @brief A bond law that also runs W = lane_count<V> bonds at once on vectors V of doubles (the
@@ -73,7 +101,11 @@ inline double lane_of(const V& v, std::size_t i) {
 /// Lane i must give the bits of update() on bond i: the loop takes a group whole when no bond of
 /// it breaks and bond by bond otherwise, and a run must not depend on which. Vectors are taken
 /// and given by reference only: the loop is compiled for more than one instruction set, and a
-/// vector passed by value would change the ABI between them.
+/// vector passed by value would change the ABI between them. Mark the four functions (and what
+/// they call on lanes) `[[gnu::always_inline]]`: the law is defined outside the AVX2 copy of the
+/// loop, so a lane function that the compiler leaves out of line runs 4-wide vectors without AVX
+/// (the same bits, a quarter of the paper's bond step slower where it happened to the gather);
+/// gather_fields and store_field do the gather and the store field by field.
 template <class B, class V>
 concept LaneBondLaw = BondLaw<B> &&
     requires(const B& law, const typename B::state_type* const (&in)[lane_count<V>],

@@ -70,7 +70,7 @@ struct parallel_bond {
   /// @brief kn = kn_bar A, ks = ks_bar A and k_theta = kn_bar I with A = 2R and I = A^3 / 12, on
   /// a number or on lanes (every path computes them by these operations, so the same bits).
   template <class T>
-  void stiffnesses_of(const T& R, T& kn, T& ks, T& kr) const {
+  [[gnu::always_inline]] void stiffnesses_of(const T& R, T& kn, T& ks, T& kr) const {
     const T A = 2.0 * R;
     kn = normal_stiffness_per_area * A;
     ks = shear_stiffness_per_area * A;
@@ -100,32 +100,20 @@ struct parallel_bond {
     T radius, d0, fs, m;
   };
   template <class T, std::size_t W>
-  static void gather(const state_type* const (&s)[W], lanes<T>& l) {
-    static_assert(sizeof(T) == W * sizeof(double));
-    double R[W]{}, d0[W]{}, fs[W]{}, m[W]{};  // whole vectors below, not lane by lane
-    for (std::size_t i = 0; i < W; ++i) {
-      R[i] = s[i]->radius;
-      d0[i] = s[i]->d0;
-      fs[i] = s[i]->fs;
-      m[i] = s[i]->m;
-    }
-    std::memcpy(&l.radius, R, sizeof R);
-    std::memcpy(&l.d0, d0, sizeof d0);
-    std::memcpy(&l.fs, fs, sizeof fs);
-    std::memcpy(&l.m, m, sizeof m);
+  [[gnu::always_inline]] static void gather(const state_type* const (&s)[W], lanes<T>& l) {
+    gather_fields(s, std::tie(l.radius, l.d0, l.fs, l.m), &state_type::radius, &state_type::d0,
+                  &state_type::fs, &state_type::m);
   }
   template <class T, std::size_t W>
-  static void store(state_type* const (&s)[W], const lanes<T>& l) {
-    for (std::size_t i = 0; i < W; ++i) {
-      s[i]->fs = lane_of(l.fs, i);
-      s[i]->m = lane_of(l.m, i);
-    }
+  [[gnu::always_inline]] static void store(state_type* const (&s)[W], const lanes<T>& l) {
+    store_field(s, &state_type::fs, l.fs);
+    store_field(s, &state_type::m, l.m);
   }
 
   /// @brief One step on numbers or lanes: the normal force from the total stretch, the shear
   /// force and the moment advanced by this step's relative motion (vs, dw) over dt.
   template <class T>
-  void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt, lane_force<T>& f) const {
+  [[gnu::always_inline]] void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt, lane_force<T>& f) const {
     T kn, ks, kr;
     stiffnesses_of(l.radius, kn, ks, kr);
     l.fs = l.fs - ks * k.vs * dt;
@@ -139,7 +127,8 @@ struct parallel_bond {
   /// value. Tension: sigma_max = -fn / A + |m| R / I = (3 |m| - fn R) / (2 R^2) >= sigma_c, i.e.
   /// 3 |m| >= 2 sigma_c R^2 + fn R, as two comparisons of +-3m. Shear: |fs| >= tau_c A.
   template <class T, class Mask>
-  void criteria(const T& R, const lane_force<T>& f, Mask& tension, Mask& shear) const {
+  [[gnu::always_inline]] void criteria(const T& R, const lane_force<T>& f, Mask& tension,
+                                       Mask& shear) const {
     const T t = (2.0 * tensile_strength) * R * R + f.fn * R;
     const T m3 = 3.0 * f.m;
     const T tau = (2.0 * shear_strength) * R;
@@ -148,7 +137,7 @@ struct parallel_bond {
   }
   /// @brief The criteria on the lanes into `broke`: the moment takes part through sigma_max.
   template <class T, class Mask>
-  void fails_lanes(const lanes<T>& l, const lane_force<T>& f, Mask& broke) const {
+  [[gnu::always_inline]] void fails_lanes(const lanes<T>& l, const lane_force<T>& f, Mask& broke) const {
     Mask tension, shear;
     criteria(l.radius, f, tension, shear);
     broke = tension | shear;

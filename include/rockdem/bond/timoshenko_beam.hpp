@@ -102,13 +102,13 @@ struct timoshenko_beam {
   /// functions take and give vectors by reference only: the bond loop is also compiled for AVX2
   /// (sim/bond_loop.inl), and a vector passed by value would change the ABI between the two.
   template <class T>
-  void shear_stiffness_of(const T& kn, T& ks) const {
+  [[gnu::always_inline]] void shear_stiffness_of(const T& kn, T& ks) const {
     const double E = youngs_modulus, kappa = shear_correction;
     ks = kappa * kn * kn * kn / (kappa * E * E + 2.0 * (1.0 + poissons_ratio) * kn * kn);
   }
   /// @brief Eq 11: E I / L = (E D / L) D^2 / 12.
   template <class T>
-  static void rotational_stiffness_of(const T& kn, const T& D, T& kr) {
+  [[gnu::always_inline]] static void rotational_stiffness_of(const T& kn, const T& D, T& kr) {
     kr = kn * D * D * (1.0 / 12.0);
   }
 
@@ -120,34 +120,20 @@ struct timoshenko_beam {
     T kn, diameter, d0, fs, m;
   };
   template <class T, std::size_t W>
-  static void gather(const state_type* const (&s)[W], lanes<T>& l) {
-    static_assert(sizeof(T) == W * sizeof(double));
-    double kn[W]{}, D[W]{}, d0[W]{}, fs[W]{}, m[W]{};  // whole vectors below, not lane by lane
-    for (std::size_t i = 0; i < W; ++i) {
-      kn[i] = s[i]->kn;
-      D[i] = s[i]->diameter;
-      d0[i] = s[i]->d0;
-      fs[i] = s[i]->fs;
-      m[i] = s[i]->m;
-    }
-    std::memcpy(&l.kn, kn, sizeof kn);
-    std::memcpy(&l.diameter, D, sizeof D);
-    std::memcpy(&l.d0, d0, sizeof d0);
-    std::memcpy(&l.fs, fs, sizeof fs);
-    std::memcpy(&l.m, m, sizeof m);
+  [[gnu::always_inline]] static void gather(const state_type* const (&s)[W], lanes<T>& l) {
+    gather_fields(s, std::tie(l.kn, l.diameter, l.d0, l.fs, l.m), &state_type::kn,
+                  &state_type::diameter, &state_type::d0, &state_type::fs, &state_type::m);
   }
   template <class T, std::size_t W>
-  static void store(state_type* const (&s)[W], const lanes<T>& l) {
-    for (std::size_t i = 0; i < W; ++i) {
-      s[i]->fs = lane_of(l.fs, i);
-      s[i]->m = lane_of(l.m, i);
-    }
+  [[gnu::always_inline]] static void store(state_type* const (&s)[W], const lanes<T>& l) {
+    store_field(s, &state_type::fs, l.fs);
+    store_field(s, &state_type::m, l.m);
   }
 
   /// @brief Eq 1-3 on numbers or lanes: the normal force from the total stretch, the shear
   /// force and the moment advanced by this step's relative motion (vs, dw) over dt.
   template <class T>
-  void springs(const T& kn, const T& D, const T& d0, T& fs, T& m, const T& d, const T& vs,
+  [[gnu::always_inline]] void springs(const T& kn, const T& D, const T& d0, T& fs, T& m, const T& d, const T& vs,
                const T& dw, double dt, T& fn) const {
     T ks, kr;
     shear_stiffness_of(kn, ks);
@@ -161,20 +147,20 @@ struct timoshenko_beam {
   /// needs no absolute value. An out parameter, so that no vector is returned by value across the
   /// instruction sets the bond loop is compiled for (sim/bond_loop.inl).
   template <class T, class Mask>
-  void breaks(const T& D, const T& fn, const T& fs, Mask& broke) const {
+  [[gnu::always_inline]] void breaks(const T& D, const T& fn, const T& fs, Mask& broke) const {
     const T tau = shear_strength * D;
     broke = (fn <= -tensile_strength * D) | (fs >= tau) | (fs <= -tau);
   }
   /// @brief Eq 1-3 on the lanes (springs), the load in f.
   template <class T>
-  void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt, lane_force<T>& f) const {
+  [[gnu::always_inline]] void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt, lane_force<T>& f) const {
     springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, k.distance, k.vs, k.dw, dt, f.fn);
     f.fs = l.fs;
     f.m = l.m;
   }
   /// @brief Section 2.2 on the lanes (breaks): the paper's criteria do not read the moment.
   template <class T, class Mask>
-  void fails_lanes(const lanes<T>& l, const lane_force<T>& f, Mask& broke) const {
+  [[gnu::always_inline]] void fails_lanes(const lanes<T>& l, const lane_force<T>& f, Mask& broke) const {
     breaks(l.diameter, f.fn, f.fs, broke);
   }
 
