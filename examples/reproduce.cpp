@@ -941,10 +941,8 @@ std::string document(const parameters& p, const results& r, const std::string& c
   {
     std::size_t followed = b.class_II() && !b.lost ? 1 : 0;
     for (const auto& c : r.cases) followed += c.radial.class_II() && !c.radial.lost;
-    diff_row("radial control: cases along a followed Class II branch",
-             "all 5 (Fig 9b, 11b)", std::to_string(followed) + " of " +
-                 std::to_string(1 + r.cases.size()),
-             "-",
+    diff_row("radial control: cases along a followed Class II branch", "all 5 (Fig 9b, 11b)",
+             std::to_string(followed) + " of " + std::to_string(1 + r.cases.size()), "-",
              "after the peak the specimen collapses by itself, faster than the rollback can "
              "correct: the gauge's radial strain cannot be brought back within its tolerance",
              "[accuracy-cost.md](accuracy-cost.md), `fall_study` on 2,001 disks: with the "
@@ -970,15 +968,16 @@ std::string document(const parameters& p, const results& r, const std::string& c
            "untested");
   if (!r.seed_runs.empty()) {
     const lab::macro_statistics st = lab::statistics(r.seed_runs);
-    diff_row("seed spread of the calibrated model (one standard deviation): UCS, E, nu, "
-             "Brazilian strength",
-             "not reported (one packing)",
-             f(100 * st.deviation.ucs / st.mean.ucs, 1) + "%, " +
-                 f(100 * st.deviation.youngs_modulus / st.mean.youngs_modulus, 1) + "%, " +
-                 f(st.deviation.poissons_ratio, 3) + ", " +
-                 f(100 * st.deviation.tensile_strength / st.mean.tensile_strength, 1) + "%",
-             "-", "differences from the paper smaller than these are not meaningful at this size",
-             "measured over " + std::to_string(r.seed_runs.size()) + " packings");
+    diff_row(
+        "seed spread of the calibrated model (one standard deviation): UCS, E, nu, "
+        "Brazilian strength",
+        "not reported (one packing)",
+        f(100 * st.deviation.ucs / st.mean.ucs, 1) + "%, " +
+            f(100 * st.deviation.youngs_modulus / st.mean.youngs_modulus, 1) + "%, " +
+            f(st.deviation.poissons_ratio, 3) + ", " +
+            f(100 * st.deviation.tensile_strength / st.mean.tensile_strength, 1) + "%",
+        "-", "differences from the paper smaller than these are not meaningful at this size",
+        "measured over " + std::to_string(r.seed_runs.size()) + " packings");
   }
   d << "\n";
 

@@ -302,8 +302,8 @@ static_assert(!model<bond::timoshenko_beam, contact::hertz_line<>,
 
 // --- the space: the stores take their types from the shape's dimension (core/space.hpp) ------
 static_assert(std::is_same_v<paper_model::space, space<2>>);
-static_assert(std::is_same_v<decltype(state<paper_model>::particles),
-                             particle_store<true, space<2>>>);
+static_assert(
+    std::is_same_v<decltype(state<paper_model>::particles), particle_store<true, space<2>>>);
 static_assert(std::is_same_v<decltype(simulation<paper_model>{}.work.load.block)::value_type,
                              space<2>::block>);
 static_assert(supported_dimension<2> && !supported_dimension<3>);
@@ -323,8 +323,8 @@ struct probe_space3 {
   using spin = Eigen::Vector3d;
   using block = probe_block3;
 };
-static_assert(std::is_same_v<decltype(particle_store<true, probe_space3>::x)::value_type,
-                             Eigen::Vector3d>);
+static_assert(
+    std::is_same_v<decltype(particle_store<true, probe_space3>::x)::value_type, Eigen::Vector3d>);
 static_assert(std::is_same_v<decltype(particle_store<true, probe_space3>::rot.omega)::value_type,
                              Eigen::Vector3d>);
 

@@ -9,8 +9,8 @@
 #include "rockdem/bond/kinematics.hpp"
 
 #include <concepts>
-#include <cstring>
 #include <cstddef>
+#include <cstring>
 #include <optional>
 #include <tuple>
 #include <utility>
@@ -62,6 +62,14 @@ template <class V>
   }
 }
 
+/// @brief Row K of v into the K-th vector of `out`, whole (gather_fields' last step).
+template <std::size_t W, class... T, std::size_t... K>
+[[gnu::always_inline]] inline void copy_lane_rows(const double (&v)[sizeof...(T)][W],
+                                                  std::tuple<T&...> out,
+                                                  std::index_sequence<K...>) {
+  (std::memcpy(&std::get<K>(out), v[K], sizeof v[K]), ...);
+}
+
 /// @brief The members `fields...` of W bond states, each as one vector of W doubles (a float
 /// member widened) into the matching `out` vector: a lane law's gather. Bond by bond into plain
 /// arrays, then each vector copied whole, so that no vector is written lane by lane.
@@ -70,15 +78,12 @@ template <std::size_t W, class S, class... T, class... F>
                                                  F S::*... fields) {
   static_assert(sizeof...(T) == sizeof...(F));
   static_assert(((sizeof(T) == W * sizeof(double)) && ...));
-  constexpr std::size_t N = sizeof...(F);
-  double v[N][W]{};
+  double v[sizeof...(F)][W]{};
   for (std::size_t i = 0; i < W; ++i) {
     std::size_t k = 0;
     ((v[k++][i] = s[i]->*fields), ...);
   }
-  [&]<std::size_t... K>(std::index_sequence<K...>) {
-    (std::memcpy(&std::get<K>(out), v[K], sizeof v[K]), ...);
-  }(std::make_index_sequence<N>{});
+  copy_lane_rows<W>(v, out, std::make_index_sequence<sizeof...(F)>{});
 }
 
 /// @brief Lane i of `in` back into the member `field` of state i, for each of the W states: a

@@ -113,7 +113,8 @@ struct parallel_bond {
   /// @brief One step on numbers or lanes: the normal force from the total stretch, the shear
   /// force and the moment advanced by this step's relative motion (vs, dw) over dt.
   template <class T>
-  [[gnu::always_inline]] void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt, lane_force<T>& f) const {
+  [[gnu::always_inline]] void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt,
+                                           lane_force<T>& f) const {
     T kn, ks, kr;
     stiffnesses_of(l.radius, kn, ks, kr);
     l.fs = l.fs - ks * k.vs * dt;
@@ -137,7 +138,8 @@ struct parallel_bond {
   }
   /// @brief The criteria on the lanes into `broke`: the moment takes part through sigma_max.
   template <class T, class Mask>
-  [[gnu::always_inline]] void fails_lanes(const lanes<T>& l, const lane_force<T>& f, Mask& broke) const {
+  [[gnu::always_inline]] void fails_lanes(const lanes<T>& l, const lane_force<T>& f,
+                                          Mask& broke) const {
     Mask tension, shear;
     criteria(l.radius, f, tension, shear);
     broke = tension | shear;

@@ -133,8 +133,8 @@ struct timoshenko_beam {
   /// @brief Eq 1-3 on numbers or lanes: the normal force from the total stretch, the shear
   /// force and the moment advanced by this step's relative motion (vs, dw) over dt.
   template <class T>
-  [[gnu::always_inline]] void springs(const T& kn, const T& D, const T& d0, T& fs, T& m, const T& d, const T& vs,
-               const T& dw, double dt, T& fn) const {
+  [[gnu::always_inline]] void springs(const T& kn, const T& D, const T& d0, T& fs, T& m, const T& d,
+                                      const T& vs, const T& dw, double dt, T& fn) const {
     T ks, kr;
     shear_stiffness_of(kn, ks);
     rotational_stiffness_of(kn, D, kr);
@@ -153,14 +153,16 @@ struct timoshenko_beam {
   }
   /// @brief Eq 1-3 on the lanes (springs), the load in f.
   template <class T>
-  [[gnu::always_inline]] void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt, lane_force<T>& f) const {
+  [[gnu::always_inline]] void update_lanes(lanes<T>& l, const lane_kinematics<T>& k, double dt,
+                                           lane_force<T>& f) const {
     springs<T>(l.kn, l.diameter, l.d0, l.fs, l.m, k.distance, k.vs, k.dw, dt, f.fn);
     f.fs = l.fs;
     f.m = l.m;
   }
   /// @brief Section 2.2 on the lanes (breaks): the paper's criteria do not read the moment.
   template <class T, class Mask>
-  [[gnu::always_inline]] void fails_lanes(const lanes<T>& l, const lane_force<T>& f, Mask& broke) const {
+  [[gnu::always_inline]] void fails_lanes(const lanes<T>& l, const lane_force<T>& f,
+                                          Mask& broke) const {
     breaks(l.diameter, f.fn, f.fs, broke);
   }
 

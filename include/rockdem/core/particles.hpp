@@ -63,7 +63,7 @@ struct loads {
   using block_type = typename Space::block;
   std::vector<vector_type> f;                ///< force, N/m
   std::vector<typename Space::spin> torque;  ///< N m/m (empty when not rotational)
-  std::vector<block_type> block;            ///< empty unless dashpots are implicit
+  std::vector<block_type> block;             ///< empty unless dashpots are implicit
 
   void reset(std::size_t n) {
     f.assign(n, zero_of<vector_type>());
@@ -87,8 +87,7 @@ struct loads {
     const std::size_t n = end - begin;
     std::memset(static_cast<void*>(f.data() + begin), 0, n * sizeof(vector_type));
     if constexpr (Rotational)
-      std::memset(static_cast<void*>(torque.data() + begin), 0,
-                  n * sizeof(typename Space::spin));
+      std::memset(static_cast<void*>(torque.data() + begin), 0, n * sizeof(typename Space::spin));
     if constexpr (Implicit)
       // cppcheck-suppress memsetClassFloat ; IEEE 754 floats, asserted above
       std::memset(static_cast<void*>(block.data() + begin), 0, n * sizeof(block_type));
@@ -100,8 +99,7 @@ struct loads {
     if constexpr (Rotational) torque[i] += s * gr;
   }
   /// @brief A dashpot's implicit part c g g^T on particle i (the space's block adds it).
-  void add_block(std::size_t i, double c, const vector_type& gt,
-                 const typename Space::spin& gr) {
+  void add_block(std::size_t i, double c, const vector_type& gt, const typename Space::spin& gr) {
     if constexpr (Implicit) block[i].template add<Rotational>(c, gt, gr);
   }
 };

@@ -61,6 +61,8 @@ T zero_of() {
 
 /// @brief Whether the engine steps scenes of dimension D: whether space<D> is defined.
 template <int D>
-inline constexpr bool supported_dimension = requires { typename space<D>::vector; };
+inline constexpr bool supported_dimension = requires {
+  typename space<D>::vector;
+};
 
 }  // namespace rockdem

@@ -26,11 +26,10 @@ struct update_report {
 /// the plane by default). It declares its order of accuracy, which the property tests measure,
 /// and its name.
 template <class I, class Space = space<2>>
-concept Integrator =
-    requires(particle_store<false, Space>& p, particle_store<true, Space>& pr,
-             loads<false, false, Space>& l, loads<true, false, Space>& lr,
-             loads<false, true, Space>& li, loads<true, true, Space>& lri, double dt,
-             double alpha) {
+concept Integrator = requires(particle_store<false, Space>& p, particle_store<true, Space>& pr,
+                              loads<false, false, Space>& l, loads<true, false, Space>& lr,
+                              loads<false, true, Space>& li, loads<true, true, Space>& lri,
+                              double dt, double alpha) {
   { I::order } -> std::convertible_to<int>;
   { I::name } -> std::convertible_to<const char*>;
   { I::advance(p, l, dt, alpha) } -> std::same_as<update_report>;

@@ -59,12 +59,12 @@
 /// bonds and contacts, and a copy of the particles' positions and velocities).
 
 #include "rockdem/bond/kinematics.hpp"
-#include "rockdem/sim/pair_kinematics.hpp"
 #include "rockdem/contact/concepts.hpp"
 #include "rockdem/core/error.hpp"
 #include "rockdem/damping/critical_viscous.hpp"
 #include "rockdem/neighbor/pairs.hpp"
 #include "rockdem/sim/energy.hpp"
+#include "rockdem/sim/pair_kinematics.hpp"
 #include "rockdem/sim/simulation.hpp"
 
 #include <algorithm>
@@ -560,10 +560,10 @@ private:
         if constexpr (M::damper::viscous) {
           const auto& dmp = sim.law.damper;
           const double m2 = damping::pair_mass(p.mass(i), INFINITY);  // eq 8 on a platen: 2 m
-          felt += wall_dashpot(dmp.coefficient(m2, f.kn), dt, g.normal_part(u[i]),
-                               g.normal_part(u1[i]), wall.velocity.dot(n), pc.dot(n), ph.dot(n),
-                               damp_c, damp_h) *
-                  n;
+          felt +=
+              wall_dashpot(dmp.coefficient(m2, f.kn), dt, g.normal_part(u[i]), g.normal_part(u1[i]),
+                           wall.velocity.dot(n), pc.dot(n), ph.dot(n), damp_c, damp_h) *
+              n;
           if constexpr (M::tangential)
             felt += wall_dashpot(dmp.coefficient(m2, f.ks), dt, g.shear_part(u[i], w0(i)),
                                  g.shear_part(u1[i], w1(i)), wall.velocity.dot(t), pc.dot(t),

@@ -40,8 +40,8 @@ inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const pair_jacobian
 /// @brief A one-sided dashpot between particle p and a platen along Jacobian g (its particle
 /// side), the particle's part wp and the platen's part `wwall` of the relative velocity.
 template <class M>
-inline void add_wall_dashpot(scratch<M>& w, index_t p, const pair_jacobian& g, double c,
-                             double wp, double wwall) {
+inline void add_wall_dashpot(scratch<M>& w, index_t p, const pair_jacobian& g, double c, double wp,
+                             double wwall) {
   auto& l = w.load;
   l.add(p, -c * (wp + wwall), g.ga, g.gra);
   if constexpr (M::implicit_damping) l.add_block(p, c, g.ga, g.gra);

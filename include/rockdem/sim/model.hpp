@@ -31,13 +31,12 @@ namespace rockdem {
 /// @tparam Shape shape::disk: a shape of dimension 2, the only one the engine steps (its
 /// positions, velocities and rotations are 2D); a shape of another dimension is refused here, at
 /// compile time, rather than run as a 2D scene with its masses.
-template <bond::BondLaw Bond = bond::timoshenko_beam,
-          contact::ContactLaw Contact = contact::hertz_line<>,
-          damping::Damper Damper = damping::critical_viscous<>,
-          class Integrator = integrate::leapfrog, class Log = observe::crack_log,
-          shape::Shape Shape = shape::disk>
+template <
+    bond::BondLaw Bond = bond::timoshenko_beam, contact::ContactLaw Contact = contact::hertz_line<>,
+    damping::Damper Damper = damping::critical_viscous<>, class Integrator = integrate::leapfrog,
+    class Log = observe::crack_log, shape::Shape Shape = shape::disk>
   requires supported_dimension<Shape::dimension> &&
-           integrate::Integrator<Integrator, rockdem::space<Shape::dimension>>
+      integrate::Integrator<Integrator, rockdem::space<Shape::dimension>>
 struct model {
   using bond_law = Bond;
   using contact_law = Contact;

@@ -6,11 +6,11 @@
 /// gives the pair's unit normal and tangent, its lever arms, the relative rates a law reads and
 /// the Jacobians along which its forces and dashpots act (docs/laws.md):
 ///
-/// | pair          | contact point                         | g_n            | g_s                  |
+/// | pair          | contact point                         | g_n            | g_s |
 /// |---------------|---------------------------------------|----------------|----------------------|
-/// | bond (a, b)   | midpoint, lever h = d/2 (eq 2)        | (-n, 0 | n, 0) | (-t, -h | t, -h)     |
-/// | contact (a,b) | overlap's midline, la = ra - delta/2  | (-n, 0 | n, 0) | (-t, -la | t, -lb)   |
-/// | platen (p)    | platen surface, l = r - delta         | (n, 0)         | (t, -l)              |
+/// | bond (a, b)   | midpoint, lever h = d/2 (eq 2)        | (-n, 0 | n, 0) | (-t, -h | t, -h) | |
+/// contact (a,b) | overlap's midline, la = ra - delta/2  | (-n, 0 | n, 0) | (-t, -la | t, -lb)   |
+/// | platen (p)    | platen surface, l = r - delta         | (n, 0)         | (t, -l) |
 ///
 /// plus g_theta = (0, -1 | 0, 1) for a bond's moment. n points from a to b (into the specimen
 /// for a platen); t = perp(n). A velocity's "part" on a Jacobian is the side's own term of the
@@ -50,10 +50,9 @@ struct bond_pair {
 /// @brief The bond frame from the centre offset (dx, dy) = x_b - x_a, its length d, the
 /// velocities and the spins, into k.
 template <class T>
-[[gnu::always_inline]] inline void bond_pair_at(const T& dx, const T& dy, const T& d,
-                                                const T& vax, const T& vay, const T& vbx,
-                                                const T& vby, const T& wa, const T& wb,
-                                                bond_pair<T>& k) {
+[[gnu::always_inline]] inline void bond_pair_at(const T& dx, const T& dy, const T& d, const T& vax,
+                                                const T& vay, const T& vbx, const T& vby,
+                                                const T& wa, const T& wb, bond_pair<T>& k) {
   const T inv_d = 1.0 / d;
   k.d = d;
   k.nx = dx * inv_d;

@@ -250,9 +250,8 @@ namespace detail {
 
 // Whether model M's integrator updates ranges (integrate::RangeIntegrator), on M's layout.
 template <class M>
-concept range_integrator =
-    integrate::RangeIntegrator<typename M::integrator, M::rotational, M::implicit_damping,
-                               typename M::space>;
+concept range_integrator = integrate::RangeIntegrator<typename M::integrator, M::rotational,
+                                                      M::implicit_damping, typename M::space>;
 
 /// @brief A range integrator's update of [first, last), told whether it may run AVX2 copies of
 /// its loops where it has them (leapfrog: integrate/leapfrog_group.inl).

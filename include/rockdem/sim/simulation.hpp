@@ -77,7 +77,7 @@ struct state {
   [[no_unique_address]] typename M::log_type log;
   std::vector<typename M::space::vector> x_at_rebuild;     ///< positions at the last rebuild
   std::vector<typename M::space::vector> wall_at_rebuild;  ///< platen points at the last rebuild
-  double time = 0;                    ///< s
+  double time = 0;                                         ///< s
   std::uint64_t step = 0;
   std::uint64_t rebuilds = 0;
   std::uint64_t broken = 0;  ///< bonds broken so far

@@ -110,18 +110,16 @@ template <class M>
 void apply_normalized(const simulation<M>& sim, bool damping, const dof_vector& x, dof_vector& y,
                       const std::vector<double>& st, const std::vector<double>& sr) {
   y.assign(x.t.size());
-  for_each_term(
-      sim, damping,
-      [&](index_t a, index_t b, const pair_jacobian& g, double k) {
-        const auto &ga = g.ga, &gb = g.gb;
-        const double gra = g.gra, grb = g.grb;
-        const double s = st[a] * ga.dot(x.t[a]) + sr[a] * gra * x.r[a] + st[b] * gb.dot(x.t[b]) +
-                         sr[b] * grb * x.r[b];
-        y.t[a] += (k * s * st[a]) * ga;
-        y.r[a] += k * s * sr[a] * gra;
-        y.t[b] += (k * s * st[b]) * gb;
-        y.r[b] += k * s * sr[b] * grb;
-      });
+  for_each_term(sim, damping, [&](index_t a, index_t b, const pair_jacobian& g, double k) {
+    const auto &ga = g.ga, &gb = g.gb;
+    const double gra = g.gra, grb = g.grb;
+    const double s = st[a] * ga.dot(x.t[a]) + sr[a] * gra * x.r[a] + st[b] * gb.dot(x.t[b]) +
+                     sr[b] * grb * x.r[b];
+    y.t[a] += (k * s * st[a]) * ga;
+    y.r[a] += k * s * sr[a] * gra;
+    y.t[b] += (k * s * st[b]) * gb;
+    y.r[b] += k * s * sr[b] * grb;
+  });
 }
 
 template <class M>
@@ -135,18 +133,16 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
   }
   // Gershgorin: each term adds |k g_i g_j| scaled into the rows it touches.
   std::vector<double> row(3 * n, 0.0);
-  for_each_term(
-      sim, damping,
-      [&](index_t a, index_t b, const pair_jacobian& g, double k) {
-        const double ea[3] = {st[a] * g.ga.x(), st[a] * g.ga.y(), sr[a] * g.gra};
-        const double eb[3] = {st[b] * g.gb.x(), st[b] * g.gb.y(), sr[b] * g.grb};
-        double sa = 0, sb = 0;
-        for (int q = 0; q < 3; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
-        for (int q = 0; q < 3; ++q) {
-          row[3 * a + q] += k * std::abs(ea[q]) * (sa + sb);
-          row[3 * b + q] += k * std::abs(eb[q]) * (sa + sb);
-        }
-      });
+  for_each_term(sim, damping, [&](index_t a, index_t b, const pair_jacobian& g, double k) {
+    const double ea[3] = {st[a] * g.ga.x(), st[a] * g.ga.y(), sr[a] * g.gra};
+    const double eb[3] = {st[b] * g.gb.x(), st[b] * g.gb.y(), sr[b] * g.grb};
+    double sa = 0, sb = 0;
+    for (int q = 0; q < 3; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
+    for (int q = 0; q < 3; ++q) {
+      row[3 * a + q] += k * std::abs(ea[q]) * (sa + sb);
+      row[3 * b + q] += k * std::abs(eb[q]) * (sa + sb);
+    }
+  });
   gersh = row.empty() ? 0.0 : *std::max_element(row.begin(), row.end());
 
   dof_vector x, y;
