@@ -435,8 +435,12 @@ private:
         next_bond_.push_back({neighbor::pair_key(bd.a, bd.b), bd.s});
         if constexpr (M::damper::viscous) {
           const index_t a = bd.a, b = bd.b;
-          const bond_pair<double> k0 = bond_pair_at(x[a], x[b], u[a], u[b], w0(a), w0(b));
-          const bond_pair<double> k1 = bond_pair_at(x[a], x[b], u1[a], u1[b], w1(a), w1(b));
+          // One geometry at x(n), the rates at the old and the new velocities.
+          const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
+          const double d = std::sqrt(dx * dx + dy * dy);
+          bond_pair<double> k0, k1;
+          bond_pair_at(dx, dy, d, u[a].x(), u[a].y(), u[b].x(), u[b].y(), w0(a), w0(b), k0);
+          bond_pair_at(dx, dy, d, u1[a].x(), u1[a].y(), u1[b].x(), u1[b].y(), w1(a), w1(b), k1);
           dashpot(bd.c.cn, dt, -k0.na, -k1.na, k0.nb, k1.nb, damp_c, damp_h);
           if constexpr (M::rotational)
             dashpot(bd.c.cs, dt, k0.sa, k1.sa, k0.sb, k1.sb, damp_c, damp_h);
