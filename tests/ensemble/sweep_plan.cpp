@@ -136,6 +136,9 @@ TEST_CASE("bad sweep files are refused with the member at fault") {
             .find("factor 'seed' given twice") != std::string::npos);
   CHECK(refusal(R"({"program": "paper_ucs", "grid": {"seed": true}})").find("f.json.grid.seed") !=
         std::string::npos);
+  // A factor name with a control character is refused by its name, quoted on one line.
+  CHECK(refusal(R"({"program": "paper_ucs", "grid": {"max\trials": "{}"}})") ==
+        "f.json.grid: 'max\\trials' is not an option name ([A-Za-z0-9_]+)");
   CHECK(refusal(R"({"program": "paper_ucs", "grid": "seed 1-2", "options": {"out": "x"}})")
             .find("f.json.options.out: set by the sweep") != std::string::npos);
   CHECK(refusal(R"({"program": "paper_ucs", "runs": [{"seed": [1]}]})")

@@ -186,6 +186,9 @@ inline std::vector<std::pair<std::string, std::vector<io::json>>> grid_factors(
     }
   } else if (g.is_object()) {
     for (const auto& [k, v] : g.items()) {
+      // The name is checked first: a message built on it must stay one printable line.
+      if (!is_name(k))
+        fail(where, "'" + io::detail::printable(k) + "' is not an option name ([A-Za-z0-9_]+)");
       std::string w = where;
       (w += ".") += k;
       if (v.is_array()) {
