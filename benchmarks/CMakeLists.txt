@@ -17,8 +17,9 @@ set_target_properties(benchmark.peer_work PROPERTIES OUTPUT_NAME peer_work)
 target_compile_definitions(benchmark.peer_work
   PRIVATE ROCKDEM_PEERS_COMMON="${CMAKE_CURRENT_SOURCE_DIR}/data/peers")
 target_link_libraries(benchmark.peer_work PRIVATE rockdem::io rockdem_warnings)
-# fall_study: the specimen's own collapse after the peak with the platen held still
-# (docs/accuracy-cost.md, "Following the post-peak fall"; scripts/fall_study.sh).
+# fall_study: the specimen's own collapse after the peak with the platen held still, under the
+# dashpots or local damping, and the rollback's trials (docs/accuracy-cost.md, "Following the
+# post-peak fall"; scripts/fall_study.sh).
 add_executable(benchmark.fall_study ${CMAKE_CURRENT_SOURCE_DIR}/fall_study.cpp)
 set_target_properties(benchmark.fall_study PROPERTIES OUTPUT_NAME fall_study)
 target_link_libraries(benchmark.fall_study PRIVATE rockdem::io rockdem_warnings)

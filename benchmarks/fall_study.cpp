@@ -19,7 +19,15 @@
 // hold instead of holding it: whether unloading the specimen stops the cracking, and how soon.
 // `--curve FILE` writes the recorded curve of the second pass (step, time_s, axial_strain,
 // radial_strain, axial_stress_MPa, platen_velocity_m_s, cracks).
+//
+// --damping local replaces the paper's critical dashpots by Cundall's local damping
+// (damping::local_cundall, --local_damping_alpha), in every mode: how a damping that does not
+// act on the relative velocities of a pair changes the collapse. --mode control --trials FILE
+// writes every trial of the rollback (the interval's start, the trial, its platen rate, its end
+// error over the tolerance's scale, the stress and the cracks at its end): how the radial strain
+// at an interval's end answers the platen rate.
 
+#include <rockdem/damping/local_cundall.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/options.hpp>
 #include <rockdem/io/program.hpp>
@@ -38,6 +46,10 @@ namespace {
 
 using namespace rockdem;
 
+/// The paper's model with Cundall's local damping in place of its critical dashpots.
+using local_damping_model =
+    model<bond::timoshenko_beam, contact::hertz_line<>, damping::local_cundall>;
+
 struct parameters {
   lab::paper_parameters model;
   std::string mode = "hold";
@@ -49,7 +61,10 @@ struct parameters {
   double end_fraction = 0.48;        // stop holding once the stress is below this x peak
   std::int64_t record_every = 50;
   std::int64_t max_hold_steps = 400'000;
-  std::string curve;  // empty: not written
+  std::string curve;                // empty: not written
+  std::string damping = "viscous";  // or "local"
+  double local_damping_alpha = 0.7;
+  std::string trials;  // --mode control: the rollback's trials to this CSV file (empty: not)
 };
 
 io::options make_options(parameters& p) {
@@ -72,6 +87,16 @@ io::options make_options(parameters& p) {
       .integer("max_hold_steps", p.max_hold_steps, 1, 1'000'000'000,
                "most steps with the platen held")
       .text("curve", p.curve, "write the recorded curve to this CSV file (optional)")
+      .choice("damping", p.damping, {"viscous", "local"},
+              "viscous: the paper's critical dashpots at --damping_ratio; local: Cundall's local "
+              "damping at --local_damping_alpha instead (--damping_ratio unused)")
+      .real("local_damping_alpha", p.local_damping_alpha, 0, 1,
+            "--damping local: each force and torque component reduced by alpha |F| against the "
+            "velocity")
+      .text("trials", p.trials,
+            "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
+            "trial, platen_velocity_m_s, error_over_scale, axial_stress_MPa, cracks at the "
+            "trial's end; optional)")
       .choice("mode", p.mode, {"hold", "control", "switch"},
               "hold: the platen held still after the peak; control: one paper_ucs run with "
               "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it; "
@@ -104,37 +129,80 @@ long long steps_below(const std::vector<measure::curve_point>& c, std::size_t fr
   return -1;
 }
 
-/// --mode control: one run of the radial control (the rollback) and its fall.
-int run_control(const parameters& p) {
-  const auto out = lab::run_paper_ucs(p.model, p.loading, false, [](const auto&, const auto&) {});
-  const auto& r = out.test.rig;
+/// The compression test of paper_ucs (lab::run_paper_ucs) with the laws `law`.
+template <class M>
+lab::compression_test<M> build_test(const parameters& p, const laws<M>& law,
+                                    std::int64_t record_every) {
+  const lab::specimen_options so = p.model.make_specimen();
+  const lab::packed_specimen pk = lab::pack_rectangle(so);
+  return lab::make_compression_test<M>(pk.packing, so.width, so.height, law,
+                                       p.model.make_settings(), p.model.make_platen(),
+                                       static_cast<std::uint64_t>(record_every), false);
+}
+
+/// The stop criteria of lab::run_paper_ucs for loading options `l`.
+lab::stop_options stop_of(const lab::loading_options& l) {
+  lab::stop_options stop;
+  stop.post_peak_fraction = l.stop_fraction;
+  stop.max_axial_strain = l.max_axial_strain;
+  return stop;
+}
+
+/// --mode control: one run of the radial control (the rollback, as paper_ucs --control radial
+/// runs it) and its fall; with --trials, every trial of the rollback.
+template <class M>
+int run_control(const parameters& p, const laws<M>& law) {
+  auto t = build_test(p, law, p.loading.record_every);
+  auto& r = t.rig;
+  control::rollback<> c =
+      lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt);
+  std::ostringstream trials;
+  trials.precision(10);
+  trials << "start_time_s,trial,platen_velocity_m_s,error_over_scale,axial_stress_MPa,cracks\n";
+  if (!p.trials.empty())
+    c.on_trial = [&](double start, int trial, double v, double error) {
+      const auto& q = r.curve.back();
+      trials << start << ',' << trial << ',' << v << ',' << error << ',' << q.axial_stress / 1e6
+             << ',' << q.tensile_cracks + q.shear_cracks << '\n';
+    };
+  std::string failure;
+  lab::stop_reason why = lab::stop_reason::max_steps;
+  try {
+    why = lab::run_compression(t, c, stop_of(p.loading), [](const auto&, const auto&) {});
+  } catch (const control::control_error& e) {
+    failure = e.what();
+  }
+  if (!p.trials.empty()) io::write_file_atomically(p.trials, trials.str());
   const lab::ucs_results res = lab::analyse(r.curve, 0, r.interval_log);
   const auto& f = res.fall;
   std::printf(
-      "seed=%lld ucs_MPa=%.3f stop=%s control_failure=%d behaviour=%s fall_points=%zu "
-      "fall_intervals=%zu fall_intervals_out_of_tolerance=%zu fall_max_drop_pct=%.2f "
-      "fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
-      static_cast<long long>(p.model.seed), res.ucs / 1e6,
-      out.control_failure.empty() ? lab::to_string(out.why) : "control_failure",
-      out.control_failure.empty() ? 0 : 1, measure::to_string(res.behaviour), f.points, f.intervals,
-      f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat);
+      "seed=%lld damping=%s ucs_MPa=%.3f stop=%s control_failure=%d behaviour=%s "
+      "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
+      "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
+      static_cast<long long>(p.model.seed), p.damping.c_str(), res.ucs / 1e6,
+      failure.empty() ? lab::to_string(why) : "control_failure", failure.empty() ? 0 : 1,
+      measure::to_string(res.behaviour), f.points, f.intervals, f.intervals_out_of_tolerance,
+      100 * f.max_drop, 100 * f.max_rise, f.retreat);
+  if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
   return 0;
 }
 
-int run(const parameters& p) {
-  if (p.mode == "control") return run_control(p);
+template <class M>
+int run_model(const parameters& p, const laws<M>& law) {
+  if (p.mode == "control") return run_control(p, law);
   if (!(p.end_fraction < p.hold_fraction))
     throw parameter_error("end_fraction must be below hold_fraction");
-  // Pass 1: the axial run to 50% of the peak, for the peak and the step where the stress first
-  // falls below hold_fraction x the peak after it (a crack burst before the peak that drops the
-  // stress by as much is not the peak).
-  lab::loading_options l;
-  l.control = "axial";
-  l.platen_velocity = p.platen_velocity;
-  l.interval = p.record_every;
-  l.record_every = p.record_every;
-  const auto first = lab::run_paper_ucs(p.model, l, false, [](const auto&, const auto&) {});
-  const auto& c1 = first.test.rig.curve;
+  // Pass 1: the axial run to 50% of the peak (paper_ucs --control axial with the loading
+  // defaults' stop criteria), for the peak and the step where the stress first falls below
+  // hold_fraction x the peak after it (a crack burst before the peak that drops the stress by as
+  // much is not the peak).
+  control::axial_strain axial;
+  axial.velocity = p.platen_velocity;
+  axial.interval = static_cast<std::uint64_t>(p.record_every);
+  auto first = build_test(p, law, p.record_every);
+  lab::run_compression(first, axial, stop_of(lab::loading_options{}),
+                       [](const auto&, const auto&) {});
+  const auto& c1 = first.rig.curve;
   const std::size_t ip = measure::peak_index(c1);
   const double peak = c1[ip].axial_stress;
   std::size_t ih = ip + 1;
@@ -142,15 +210,10 @@ int run(const parameters& p) {
   if (ih == c1.size()) throw std::runtime_error("the axial run never fell below hold_fraction");
   // Pass 2: the same test (bit for bit the same steps) up to that step, then the platen held.
   const lab::specimen_options so = p.model.make_specimen();
-  lab::packed_specimen pk = lab::pack_rectangle(so);
-  auto t = lab::make_compression_test<paper_model>(
-      pk.packing, so.width, so.height, p.model.make_laws(), p.model.make_settings(),
-      p.model.make_platen(), static_cast<std::uint64_t>(p.record_every), false);
+  auto t = build_test(p, law, p.record_every);
   auto& sim = t.sim;
   auto& rig = t.rig;
-  control::axial_strain axial;
-  axial.velocity = p.platen_velocity;
-  axial.interval = static_cast<std::uint64_t>(p.record_every);
+  const std::size_t bonds = sim.st.bonds.size();
   axial.start(sim, rig);
   while (sim.st.step < c1[ih].step) axial.advance(sim, rig);
   const measure::curve_point held = rig.curve.back();
@@ -230,14 +293,15 @@ int run(const parameters& p) {
   for (std::size_t i = 1; i < c.size(); ++i)
     if (c[i].step > held.step && cracks(c[i]) > cracks(c[i - 1])) last_crack_step = c[i].step;
   std::printf(
-      "particles=%zu bonds=%zu seed=%lld damping_ratio=%g dt_s=%.6e four_transits_us=%.3f "
+      "particles=%zu bonds=%zu seed=%lld damping=%s damping_ratio=%g local_damping_alpha=%g "
+      "dt_s=%.6e four_transits_us=%.3f "
       "peak_MPa=%.3f peak_step=%llu hold_step=%llu hold_stress_pct=%.2f collapsed=%d "
       "hold_steps_run=%llu end_stress_pct=%.2f to_90_steps=%lld to_75_steps=%lld "
       "to_60_steps=%lld to_50_steps=%lld fall_points=%zu fall_max_drop_pct=%.2f "
       "fall_max_rise_pct=%.2f hold_velocity=%g cracks_at_peak=%llu cracks_at_hold=%llu "
       "cracks_at_end=%llu last_crack_after_hold_steps=%llu\n",
-      sim.st.particles.size(), pk.packing.bonds.size(), static_cast<long long>(p.model.seed),
-      p.model.damping_ratio, dt, transits * 1e6, peak / 1e6,
+      sim.st.particles.size(), bonds, static_cast<long long>(p.model.seed), p.damping.c_str(),
+      p.model.damping_ratio, p.local_damping_alpha, dt, transits * 1e6, peak / 1e6,
       static_cast<unsigned long long>(c1[ip].step), static_cast<unsigned long long>(held.step),
       100 * held.axial_stress / peak, collapsed ? 1 : 0,
       static_cast<unsigned long long>(hold_steps), 100 * c.back().axial_stress / peak,
@@ -257,6 +321,16 @@ int run(const parameters& p) {
     io::write_file_atomically(p.curve, s.str());
   }
   return 0;
+}
+
+int run(const parameters& p) {
+  if (p.damping == "viscous") return run_model<paper_model>(p, p.model.make_laws());
+  const auto paper = p.model.make_laws();
+  laws<local_damping_model> law;
+  law.bond = paper.bond;
+  law.contact = paper.contact;
+  law.damper.alpha = p.local_damping_alpha;
+  return run_model<local_damping_model>(p, law);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 # fall from 95% to 50% of the peak under the radial strain control (paper_ucs runs through the
 # sweep program, benchmarks/data/fall_study/radial.json), and how fast the specimen collapses by
 # itself with the platen held still after the peak (benchmarks/fall_study.cpp), against the
-# damping ratio. Prints the tables. About 20 minutes on 2 cores.
+# damping ratio and with Cundall's local damping in place of the dashpots; the rollback's trials
+# in the interval at the peak. Prints the tables. About 25 minutes on 2 cores.
 #
 #   bash scripts/fall_study.sh [OUT]   (OUT: default out/fall_study)
 #
@@ -19,7 +20,7 @@ build=${BUILD:-build}
 [ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" --target paper_ucs sweep benchmark.fall_study -j"$jobs"
 
-mkdir -p "$out/hold"
+mkdir -p "$out/hold" "$out/trials"
 # Exit status 3: some runs failed (a rollback that gives up is one of the results); go on.
 rc=0
 "$build/examples/sweep" --file benchmarks/data/fall_study/radial.json --jobs "$jobs" \
@@ -43,6 +44,19 @@ echo "$holds" | while read -r seed d; do
   echo "$build/benchmarks/fall_study --seed $seed --damping_ratio $d --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
 done | xargs -P "$jobs" -I{} sh -c '{}'
 
+# Held platen with Cundall's local damping instead of the dashpots: seed, alpha.
+locals="1 0.3
+1 0.7
+1 0.9
+2 0.3
+2 0.7
+2 0.9"
+echo "$locals" | while read -r seed a; do
+  f="$out/hold/seed-${seed}_local-${a}"
+  [ -s "$f.txt" ] && continue
+  echo "$build/benchmarks/fall_study --seed $seed --damping local --local_damping_alpha $a --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
+done | xargs -P "$jobs" -I{} sh -c '{}'
+
 # The rollback's accepted intervals out of tolerance within the fall (paper_ucs does not report
 # them): the runs with the lowered platen speed limit, again through lab::run_paper_ucs.
 controls="1 1
@@ -55,6 +69,23 @@ echo "$controls" | while read -r seed v; do
   f="$out/hold/control_seed-${seed}_max_velocity-${v}"
   [ -s "$f.out" ] && continue
   echo "$build/benchmarks/fall_study --mode control --seed $seed --loading_max_velocity $v --loading_record_every 50 > $f.tmp && mv $f.tmp $f.out"
+done | xargs -P "$jobs" -I{} sh -c '{}'
+# The same with local damping (alpha 0.7), at the default speed limit and at 0.3 m/s.
+controls="1 10
+2 10
+1 0.3
+2 0.3"
+echo "$controls" | while read -r seed v; do
+  f="$out/hold/control_seed-${seed}_local-0.7_max_velocity-${v}"
+  [ -s "$f.out" ] && continue
+  echo "$build/benchmarks/fall_study --mode control --seed $seed --damping local --loading_max_velocity $v --loading_record_every 50 > $f.tmp && mv $f.tmp $f.out"
+done | xargs -P "$jobs" -I{} sh -c '{}'
+
+# Every trial of the rollback at its defaults (recorded every 50 steps).
+for seed in 1 2; do
+  f="$out/trials/seed-${seed}"
+  [ -s "$f.out" ] && continue
+  echo "$build/benchmarks/fall_study --mode control --seed $seed --loading_record_every 50 --trials $f.csv > $f.tmp && mv $f.tmp $f.out"
 done | xargs -P "$jobs" -I{} sh -c '{}'
 
 python3 - "$out" <<'EOF'
@@ -131,7 +162,7 @@ for r, name, f in table:
 
 print("\n## Platen held still after the peak (axial control at 0.05 m/s to the first point "
       "below 97.5% of the peak after it, then zero platen speed), recorded every 50 steps\n")
-print("| seed | damping ratio | disks | dt (ns) | peak (MPa) | held at (% peak) "
+print("| seed | damping ratio (or local damping) | disks | dt (ns) | peak (MPa) | held at (% peak) "
       "| steps from the last point above 95% to 90% | 75% | 60% | 50% | 50% (us) "
       "| points 95-50% | max drop (% peak) | max rise (% peak) | end (% peak, steps held) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -141,13 +172,20 @@ for fn in sorted(os.listdir(os.path.join(out, "hold"))):
         continue
     kv = dict(p.split("=", 1) for p in open(os.path.join(out, "hold", fn)).read().split())
     holds.append(kv)
-holds.sort(key=lambda kv: (int(kv["seed"]), float(kv["damping_ratio"])))
+for kv in holds:
+    if kv.get("damping", "viscous") == "local":
+        kv["label"] = f"local, alpha {kv['local_damping_alpha']}"
+    else:
+        kv["label"] = kv["damping_ratio"]
+holds.sort(key=lambda kv: (int(kv["seed"]), kv.get("damping", "viscous") == "local",
+                           float(kv["local_damping_alpha"] if kv.get("damping") == "local"
+                                 else kv["damping_ratio"])))
 def reached(v):
     return "not reached" if v == "-1" else v
 for kv in holds:
     dt = float(kv["dt_s"])
     t50 = "-" if kv["to_50_steps"] == "-1" else f"{int(kv['to_50_steps']) * dt * 1e6:.0f}"
-    print(f"| {kv['seed']} | {kv['damping_ratio']} | {kv['particles']} | {dt*1e9:.1f} "
+    print(f"| {kv['seed']} | {kv['label']} | {kv['particles']} | {dt*1e9:.1f} "
           f"| {float(kv['peak_MPa']):.1f} | {kv['hold_stress_pct']} "
           f"| {reached(kv['to_90_steps'])} | {reached(kv['to_75_steps'])} "
           f"| {reached(kv['to_60_steps'])} | {reached(kv['to_50_steps'])} | {t50} "
@@ -157,18 +195,46 @@ print(f"\nFour P-wave transits of the specimen height: {float(holds[0]['four_tra
 
 print("\n## Radial control with the platen speed limit lowered, recorded every 50 steps: the "
       "fall's accepted intervals and those accepted out of tolerance\n")
-print("| seed | max_velocity (m/s) | UCS (MPa) | points | intervals | out of tolerance "
+print("| seed | damping | max_velocity (m/s) | UCS (MPa) | points | intervals | out of tolerance "
       "| max drop (% peak) | max rise (% peak) | verdict |")
-print("|---|---|---|---|---|---|---|---|---|")
+print("|---|---|---|---|---|---|---|---|---|---|")
 ctl = []
 for fn in sorted(os.listdir(os.path.join(out, "hold"))):
     if fn.endswith(".out"):
         kv = dict(p.split("=", 1) for p in open(os.path.join(out, "hold", fn)).read().split())
         kv["v"] = fn.split("max_velocity-")[1][:-4]
+        kv["d"] = "local, alpha 0.7" if "_local-" in fn else "ratio 1"
         ctl.append(kv)
-ctl.sort(key=lambda kv: (-float(kv["v"]), int(kv["seed"])))
+ctl.sort(key=lambda kv: (kv["d"], -float(kv["v"]), int(kv["seed"])))
 for kv in ctl:
-    print(f"| {kv['seed']} | {kv['v']} | {float(kv['ucs_MPa']):.1f} | {kv['fall_points']} "
+    print(f"| {kv['seed']} | {kv['d']} | {kv['v']} | {float(kv['ucs_MPa']):.1f} | {kv['fall_points']} "
           f"| {kv['fall_intervals']} | {kv['fall_intervals_out_of_tolerance']} "
           f"| {kv['fall_max_drop_pct']} | {kv['fall_max_rise_pct']} | {kv['behaviour']} |")
+
+print("\n## The rollback's trials (defaults, recorded every 50 steps) in the first interval above "
+      "half the peak whose trials end more than 30% of the tolerance's scale off the target, and "
+      "the next\n")
+print("| seed | interval start (us) | trial | platen rate (m/s) | end error (x scale) "
+      "| stress at its end (% peak) | cracks at its end |")
+print("|---|---|---|---|---|---|---|")
+for seed in (1, 2):
+    path = os.path.join(out, "trials", f"seed-{seed}.csv")
+    if not os.path.exists(path):
+        continue
+    rows = list(csv.DictReader(open(path)))
+    run = dict(p.split("=", 1) for p in open(path[:-4] + ".out").read().split())
+    peak = float(run["ucs_MPa"])
+    starts = {}
+    for r in rows:
+        starts.setdefault(r["start_time_s"], []).append(r)
+    keys = list(starts)
+    # (past the start-up, where the target is still small: above half the peak)
+    k = next(i for i, key in enumerate(keys)
+             if float(starts[key][0]["axial_stress_MPa"]) > 0.5 * peak
+             and any(abs(float(r["error_over_scale"])) > 0.3 for r in starts[key]))
+    for key in keys[k:k + 2]:
+        for r in starts[key]:
+            print(f"| {seed} | {float(key) * 1e6:.1f} | {r['trial']} "
+                  f"| {float(r['platen_velocity_m_s']):.3f} | {float(r['error_over_scale']):+.3f} "
+                  f"| {100 * float(r['axial_stress_MPa']) / peak:.1f} | {r['cracks']} |")
 EOF
