@@ -948,7 +948,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "[accuracy-cost.md](accuracy-cost.md), `fall_study` on 2,001 disks: with the "
              "platen held still after the peak the specimen falls from 96% to 48% of the peak "
              "in about 2,700 steps; a rollback started there has every 100-1,000 step interval "
-             "out of tolerance");
+             "out of tolerance; from the last accepted point before the fall, the trials that "
+             "keep the radial strain within its tolerance unload the specimen to 28-72% of the "
+             "peak within one interval (`fall_study --trials`)");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();
