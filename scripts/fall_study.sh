@@ -27,65 +27,34 @@ rc=0
   --out "$out/radial" --retry_failed 0 || rc=$?
 [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || exit "$rc"
 
-# Held platen: seed, damping ratio.
-holds="1 0.25
-1 0.5
-1 1
-1 2
-1 4
-2 0.25
-2 0.5
-2 1
-2 2
-2 4"
-echo "$holds" | while read -r seed d; do
-  f="$out/hold/seed-${seed}_damping-${d}"
-  [ -s "$f.txt" ] && continue
-  echo "$build/benchmarks/fall_study --seed $seed --damping_ratio $d --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
-done | xargs -P "$jobs" -I{} sh -c '{}'
-
-# Held platen with Cundall's local damping instead of the dashpots: seed, alpha.
-locals="1 0.3
-1 0.7
-1 0.9
-2 0.3
-2 0.7
-2 0.9"
-echo "$locals" | while read -r seed a; do
-  f="$out/hold/seed-${seed}_local-${a}"
-  [ -s "$f.txt" ] && continue
-  echo "$build/benchmarks/fall_study --seed $seed --damping local --local_damping_alpha $a --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
-done | xargs -P "$jobs" -I{} sh -c '{}'
-
-# The rollback's accepted intervals out of tolerance within the fall (paper_ucs does not report
-# them): the runs with the lowered platen speed limit, again through lab::run_paper_ucs.
-controls="1 1
-2 1
-1 0.5
-2 0.5
-1 0.3
-2 0.3"
-echo "$controls" | while read -r seed v; do
-  f="$out/hold/control_seed-${seed}_max_velocity-${v}"
-  [ -s "$f.out" ] && continue
-  echo "$build/benchmarks/fall_study --mode control --seed $seed --loading_max_velocity $v --loading_record_every 50 > $f.tmp && mv $f.tmp $f.out"
-done | xargs -P "$jobs" -I{} sh -c '{}'
-# The same with local damping (alpha 0.7), at the default speed limit and at 0.3 m/s.
-controls="1 10
-2 10
-1 0.3
-2 0.3"
-echo "$controls" | while read -r seed v; do
-  f="$out/hold/control_seed-${seed}_local-0.7_max_velocity-${v}"
-  [ -s "$f.out" ] && continue
-  echo "$build/benchmarks/fall_study --mode control --seed $seed --damping local --loading_max_velocity $v --loading_record_every 50 > $f.tmp && mv $f.tmp $f.out"
-done | xargs -P "$jobs" -I{} sh -c '{}'
-
-# Every trial of the rollback at its defaults (recorded every 50 steps).
-for seed in 1 2; do
-  f="$out/trials/seed-${seed}"
-  [ -s "$f.out" ] && continue
-  echo "$build/benchmarks/fall_study --mode control --seed $seed --loading_record_every 50 --trials $f.csv > $f.tmp && mv $f.tmp $f.out"
+# One line per run of fall_study: its output under OUT (no extension), the extension of its
+# stdout there, its flags ({f}: that output's path). A run whose output is there is skipped.
+#  - the platen held still after the peak, against the damping ratio and with Cundall's local
+#    damping instead of the dashpots;
+#  - the rollback with its platen speed limit lowered, with the dashpots and with local damping:
+#    the fall's intervals accepted out of tolerance, which paper_ucs does not report;
+#  - every trial of the rollback at its defaults.
+runs=$(
+  for s in 1 2; do
+    for d in 0.25 0.5 1 2 4; do
+      echo "hold/seed-${s}_damping-$d txt --seed $s --damping_ratio $d --curve {f}.csv"
+    done
+    for a in 0.3 0.7 0.9; do
+      echo "hold/seed-${s}_local-$a txt --seed $s --damping local --local_damping_alpha $a --curve {f}.csv"
+    done
+    for v in 1 0.5 0.3; do
+      echo "hold/control_seed-${s}_max_velocity-$v out --mode control --seed $s --loading_max_velocity $v --loading_record_every 50"
+    done
+    for v in 10 0.3; do
+      echo "hold/control_seed-${s}_local-0.7_max_velocity-$v out --mode control --seed $s --damping local --loading_max_velocity $v --loading_record_every 50"
+    done
+    echo "trials/seed-$s out --mode control --seed $s --loading_record_every 50 --trials {f}.csv"
+  done
+)
+echo "$runs" | while read -r stem ext flags; do
+  f="$out/$stem"
+  [ -s "$f.$ext" ] && continue
+  echo "$build/benchmarks/fall_study ${flags//\{f\}/$f} > $f.tmp && mv $f.tmp $f.$ext"
 done | xargs -P "$jobs" -I{} sh -c '{}'
 
 python3 - "$out" <<'EOF'
