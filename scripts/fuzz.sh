@@ -76,8 +76,11 @@ for t in "${targets[@]}"; do
   log=$build/$t.log
   echo "fuzz.sh: $t for $seconds s (log: $log)"
   set +e
+  # -timeout: one input may take 60 s. The largest inputs the readers accept are linear work
+  # (a sweep of 100,000 runs takes about 1.3 s without instrumentation, over 10 s under
+  # AddressSanitizer on a loaded machine); what runs longer is a hang or worse than linear.
   (cd "$build" && "./$t" "corpus/$t" "../fuzz/corpus/$t" -max_total_time="$seconds" \
-    -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 -artifact_prefix=./) >"$log" 2>&1
+    -print_final_stats=1 -timeout=60 -rss_limit_mb=2048 -artifact_prefix=./) >"$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -a 'stat::average_exec_per_sec' "$log" | awk '{print $2}')

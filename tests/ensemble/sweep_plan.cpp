@@ -152,6 +152,15 @@ TEST_CASE("bad sweep files are refused with the member at fault") {
         std::string::npos);
   CHECK(refusal(R"({"program": "paper_ucs", "grid": "seed 1-1000 x control 1-101"})")
             .find("more than 100000 runs") != std::string::npos);
+  // A small file cannot make the runs hold gigabytes: 1,000 runs, each with a copy of a common
+  // option of 100 kB, are 100 MB, over the 64 MiB bound.
+  const std::string big(100'000, 'a');
+  CHECK(refusal(R"({"program": "paper_ucs", "options": {"note": ")" + big +
+                R"("}, "grid": "seed 1-1000"})")
+            .find("f.json.grid: the runs hold more than 64 MiB of option names and values (after "
+                  "671 runs") == 0);
+  CHECK(refusal(R"({"program": "paper_ucs", "options": {"note": ")" + big +
+                R"("}, "grid": "seed 1-600"})") == "accepted");
 }
 
 TEST_CASE("run_local: every task once, the longest first, results by index") {

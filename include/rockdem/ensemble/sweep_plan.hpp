@@ -55,6 +55,11 @@ inline constexpr std::array<std::string_view, 4> sweep_programs = {"paper_ucs", 
 /// @brief The most runs one sweep may hold.
 inline constexpr std::size_t max_sweep_runs = 100'000;
 
+/// @brief The most bytes of option names and values the runs of one sweep may hold together
+/// (each run holds its own copy of the common options and of its grid values): 64 MiB, so that
+/// a small file cannot ask for gigabytes.
+inline constexpr std::size_t max_sweep_option_bytes = std::size_t{64} << 20;
+
 /// @brief One run: a program, its options (scalars, in the order given) and its expected cost.
 struct sweep_run {
   std::string program;
@@ -219,6 +224,14 @@ inline std::string flag_value(const io::json& v) {
   return io::format_number(v.get<double>());
 }
 
+// The bytes a run's options hold: each name, and each value's text (a number counts 24).
+inline std::size_t bytes_of(const io::json& options) {
+  std::size_t n = 0;
+  for (const auto& [k, v] : options.items())
+    n += k.size() + (v.is_string() ? v.get_ref<const std::string&>().size() : 24);
+  return n;
+}
+
 // 64-bit FNV-1a, for names that must be short.
 inline std::uint64_t fnv1a(std::string_view s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -272,6 +285,7 @@ inline std::vector<sweep_run> parse_sweep(std::string_view text, const std::stri
     d::fail(source, "names no runs (give 'grid', 'runs' or both)");
 
   std::vector<sweep_run> runs;
+  std::size_t option_bytes = 0;
   const auto add = [&](std::string prog, io::json opts, double cost, const std::string& where) {
     if (prog.empty()) d::fail(where, "no program (give 'program' in the file or in the run)");
     if (std::find(sweep_programs.begin(), sweep_programs.end(), prog) == sweep_programs.end())
@@ -283,6 +297,12 @@ inline std::vector<sweep_run> parse_sweep(std::string_view text, const std::stri
     r.program = std::move(prog);
     r.options = common;
     for (const auto& [k, v] : opts.items()) r.options[k] = v;
+    option_bytes += d::bytes_of(r.options);
+    if (option_bytes > max_sweep_option_bytes)
+      d::fail(where, "the runs hold more than " + std::to_string(max_sweep_option_bytes >> 20) +
+                         " MiB of option names and values (after " +
+                         std::to_string(runs.size() + 1) +
+                         " runs; each run holds its own copy of the common options)");
     if (cost > 0) {
       r.cost = cost;
     } else {
