@@ -957,10 +957,25 @@ std::string document(const parameters& p, const results& r, const std::string& c
     const auto& hi = r.cases.back();
     const double paper_rise = hi.paper->tensile / lo.paper->tensile;
     const double rise = hi.tensile / lo.tensile;
+    // The Brazilian strength over the case's own sigma_c, in the paper and here.
+    const auto per_sigma = [](const case_result& c) {
+      return c.tensile / c.cal.parameters.tensile_strength;
+    };
     diff_row("Table 4: tensile strength, ratio " + f(hi.paper->ratio, 0) + " against ratio " +
                  f(lo.paper->ratio, 0),
              "x" + f(paper_rise, 1), "x" + f(rise, 1), pct(rise, paper_rise),
-             "no explanation found", "untested");
+             "the paper's Brazilian strength is " +
+                 f(lo.paper->tensile / lo.paper->tensile_MPa, 3) + " sigma_c at ratio " +
+                 f(lo.paper->ratio, 0) + " and " + f(hi.paper->tensile / hi.paper->tensile_MPa, 3) +
+                 " at ratio " + f(hi.paper->ratio, 0) + "; rockdem's is " + f(per_sigma(lo), 2) +
+                 " and " + f(per_sigma(hi), 2) +
+                 ": at low ratios its bonds break in shear before the peak, so the strength "
+                 "stops following sigma_c",
+             "[laboratory-tension-brazilian.md](laboratory-tension-brazilian.md#what-limits-the-"
+             "brazilian-strength), `paper_brazilian` at the paper's size on each case's "
+             "parameters (seed 1): 12-17 shear cracks before the peak at ratios 10 and 5, 63-102 "
+             "at 2 and 1; ratio 1 with tau_c x4 breaks in tension (10 shear cracks) and gives "
+             "0.52 sigma_c");
   }
   diff_row("radial control: post-peak crack energy in the best band", "no band",
            f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",
