@@ -943,14 +943,17 @@ std::string document(const parameters& p, const results& r, const std::string& c
     for (const auto& c : r.cases) followed += c.radial.class_II() && !c.radial.lost;
     diff_row("radial control: cases along a followed Class II branch", "all 5 (Fig 9b, 11b)",
              std::to_string(followed) + " of " + std::to_string(1 + r.cases.size()), "-",
-             "after the peak the specimen collapses by itself, faster than the rollback can "
-             "correct: the gauge's radial strain cannot be brought back within its tolerance",
+             "after the peak the specimen fails in bursts: on 2,001 disks faster than the "
+             "rollback can correct, the gauge's radial strain not brought back within its "
+             "tolerance; at the paper's size the radial strain stays within it, but each burst "
+             "drops the stress by 18-77% of the peak and the specimen reloads between them",
              "[accuracy-cost.md](accuracy-cost.md), `fall_study` on 2,001 disks: with the "
              "platen held still after the peak the specimen falls from 96% to 48% of the peak "
              "in about 2,700 steps; a rollback started there has every 100-1,000 step interval "
              "out of tolerance; from the last accepted point before the fall, the trials that "
              "keep the radial strain within its tolerance unload the specimen to 28-72% of the "
-             "peak within one interval (`fall_study --trials`)");
+             "peak within one interval (`fall_study --trials`); at 9,457 disks (seed 1) 3 bursts "
+             "of 155-182 cracks, with reloading to 96-100% of the peak between them");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();
