@@ -943,10 +943,10 @@ std::string document(const parameters& p, const results& r, const std::string& c
     for (const auto& c : r.cases) followed += c.radial.class_II() && !c.radial.lost;
     diff_row("radial control: cases along a followed Class II branch", "all 5 (Fig 9b, 11b)",
              std::to_string(followed) + " of " + std::to_string(1 + r.cases.size()), "-",
-             "after the peak the specimen fails in bursts: on 2,001 disks faster than the "
-             "rollback can correct, the gauge's radial strain not brought back within its "
-             "tolerance; at the paper's size the radial strain stays within it, but each burst "
-             "drops the stress by 18-77% of the peak and the specimen reloads between them",
+             "after the peak the specimen fails in bursts: on 2,001 disks the first takes the "
+             "stress below half the peak within one or two of the rollback's intervals; at the "
+             "paper's size the radial strain stays within its tolerance, but each burst drops "
+             "the stress by 18-77% of the peak and the specimen reloads between them",
              "[accuracy-cost.md](accuracy-cost.md), `fall_study` on 2,001 disks: with the "
              "platen held still after the peak the specimen falls from 96% to 48% of the peak "
              "in about 2,700 steps; a rollback started there has every 100-1,000 step interval "
