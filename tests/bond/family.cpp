@@ -1,5 +1,7 @@
 // The same two-particle checks on every shipped bond law (bond::timoshenko_beam,
-// bond::parallel_bond), each through the engine's bond pass and the law's own stiffnesses:
+// bond::parallel_bond, and the paper's bond with its strengths scattered,
+// bond::weibull_strength<timoshenko_beam>), each through the engine's bond pass and the law's own
+// stiffnesses:
 //
 // - a pure stretch gives fn = -kn (d - d0) along the bond (kn the law's normal_stiffness), no
 //   shear force and no torque;
@@ -9,6 +11,7 @@
 //   a slow turn of one disk (shear and rotational springs), within 1%.
 #include <rockdem/bond/parallel_bond.hpp>
 #include <rockdem/bond/timoshenko_beam.hpp>
+#include <rockdem/bond/weibull_strength.hpp>
 
 #include "../support/scenes.hpp"
 #include <doctest/doctest.h>
@@ -27,19 +30,29 @@ using pair_model = rockdem::model<Bond, rockdem::contact::none, rockdem::damping
 
 constexpr double ra = 0.5e-3, rb = 0.4e-3, L = ra + rb;
 
+template <class Bond>
+void make_unbreakable(Bond& b) {
+  b.tensile_strength = 1e30;
+  b.shear_strength = 1e30;
+}
+template <class Law>
+void make_unbreakable(rockdem::bond::weibull_strength<Law>& b) {
+  make_unbreakable(b.law);
+}
+
 /// Two bonded disks on the x axis, touching, with an unbreakable bond.
 template <class Bond>
 rockdem::simulation<pair_model<Bond>> bonded_pair() {
   rockdem::laws<pair_model<Bond>> law;
-  law.bond.tensile_strength = 1e30;
-  law.bond.shear_strength = 1e30;
+  make_unbreakable(law.bond);
   return rockdem::make_simulation<pair_model<Bond>>(pair_input(ra, rb, L), {}, law);
 }
 
 }  // namespace
 
 TEST_CASE_TEMPLATE("bond law family: a pure stretch gives -kn (d - d0) along the bond", Bond,
-                   rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond) {
+                   rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond,
+                   rockdem::bond::weibull_strength<rockdem::bond::timoshenko_beam>) {
   auto sim = bonded_pair<Bond>();
   drive(sim, 200, {vec2(0, 0), vec2(0.02, 0)}, {0.0, 0.0});
   const auto& p = sim.st.particles;
@@ -55,7 +68,8 @@ TEST_CASE_TEMPLATE("bond law family: a pure stretch gives -kn (d - d0) along the
 }
 
 TEST_CASE_TEMPLATE("bond law family: a rigid turn of a stretched pair leaves |force| unchanged",
-                   Bond, rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond) {
+                   Bond, rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond,
+                   rockdem::bond::weibull_strength<rockdem::bond::timoshenko_beam>) {
   auto sim = bonded_pair<Bond>();
   drive(sim, 200, {vec2(0, 0), vec2(0.02, 0)}, {0.0, 0.0});
   auto& p = sim.st.particles;
@@ -98,7 +112,8 @@ TEST_CASE_TEMPLATE("bond law family: a rigid turn of a stretched pair leaves |fo
 }
 
 TEST_CASE_TEMPLATE("bond law family: the strain energy is the work of a slow stretch and turn",
-                   Bond, rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond) {
+                   Bond, rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond,
+                   rockdem::bond::weibull_strength<rockdem::bond::timoshenko_beam>) {
   SUBCASE("stretch: the normal spring") {
     auto sim = bonded_pair<Bond>();
     const double V = 1e-3;  // m/s: 2000 steps stretch the bond by about 1e-4 of its length
