@@ -25,8 +25,12 @@
 // act on the relative velocities of a pair changes the collapse. --mode control --trials FILE
 // writes every trial of the rollback (the interval's start, the trial, its platen rate, its end
 // error over the tolerance's scale, the stress and the cracks at its end): how the radial strain
-// at an interval's end answers the platen rate.
+// at an interval's end answers the platen rate. --bond_strength_weibull M scatters the bonds'
+// strengths (bond::weibull_strength over the paper's bond: each bond's sigma_c and tau_c times
+// one factor of a Weibull law of modulus M and mean 1, --bond_strength_seed), in every mode:
+// whether a heterogeneous specimen fails in smaller bursts.
 
+#include <rockdem/bond/weibull_strength.hpp>
 #include <rockdem/damping/local_cundall.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/options.hpp>
@@ -46,10 +50,6 @@ namespace {
 
 using namespace rockdem;
 
-/// The paper's model with Cundall's local damping in place of its critical dashpots.
-using local_damping_model =
-    model<bond::timoshenko_beam, contact::hertz_line<>, damping::local_cundall>;
-
 struct parameters {
   lab::paper_parameters model;
   std::string mode = "hold";
@@ -64,6 +64,8 @@ struct parameters {
   std::string curve;                // empty: not written
   std::string damping = "viscous";  // or "local"
   double local_damping_alpha = 0.7;
+  double bond_strength_weibull = 0;  // Weibull modulus of the strength scatter; 0: none
+  std::int64_t bond_strength_seed = 0;
   std::string trials;  // --mode control: the rollback's trials to this CSV file (empty: not)
 };
 
@@ -93,6 +95,12 @@ io::options make_options(parameters& p) {
       .real("local_damping_alpha", p.local_damping_alpha, 0, 1,
             "--damping local: each force and torque component reduced by alpha |F| against the "
             "velocity")
+      .real("bond_strength_weibull", p.bond_strength_weibull, 0, 1000,
+            "Weibull modulus m of the bonds' strengths: each bond's sigma_c and tau_c times one "
+            "factor of mean 1 (coefficient of variation 0.52 at m = 2, 0.23 at 5, 0.12 at 10); "
+            "0: every bond at the paper's strengths")
+      .integer("bond_strength_seed", p.bond_strength_seed, 0, 1'000'000'000,
+               "--bond_strength_weibull: redraws the factors on the same packing")
       .text("trials", p.trials,
             "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
             "trial, platen_velocity_m_s, error_over_scale, axial_stress_MPa, cracks at the "
@@ -176,13 +184,14 @@ int run_control(const parameters& p, const laws<M>& law) {
   const lab::ucs_results res = lab::analyse(r.curve, 0, r.interval_log);
   const auto& f = res.fall;
   std::printf(
-      "seed=%lld damping=%s ucs_MPa=%.3f stop=%s control_failure=%d behaviour=%s "
+      "seed=%lld damping=%s bond_strength_weibull=%g ucs_MPa=%.3f stop=%s control_failure=%d "
+      "behaviour=%s "
       "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
       "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
-      static_cast<long long>(p.model.seed), p.damping.c_str(), res.ucs / 1e6,
-      failure.empty() ? lab::to_string(why) : "control_failure", failure.empty() ? 0 : 1,
-      measure::to_string(res.behaviour), f.points, f.intervals, f.intervals_out_of_tolerance,
-      100 * f.max_drop, 100 * f.max_rise, f.retreat);
+      static_cast<long long>(p.model.seed), p.damping.c_str(), p.bond_strength_weibull,
+      res.ucs / 1e6, failure.empty() ? lab::to_string(why) : "control_failure",
+      failure.empty() ? 0 : 1, measure::to_string(res.behaviour), f.points, f.intervals,
+      f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat);
   if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
   return 0;
 }
@@ -294,6 +303,7 @@ int run_model(const parameters& p, const laws<M>& law) {
     if (c[i].step > held.step && cracks(c[i]) > cracks(c[i - 1])) last_crack_step = c[i].step;
   std::printf(
       "particles=%zu bonds=%zu seed=%lld damping=%s damping_ratio=%g local_damping_alpha=%g "
+      "bond_strength_weibull=%g "
       "dt_s=%.6e four_transits_us=%.3f "
       "peak_MPa=%.3f peak_step=%llu hold_step=%llu hold_stress_pct=%.2f collapsed=%d "
       "hold_steps_run=%llu end_stress_pct=%.2f to_90_steps=%lld to_75_steps=%lld "
@@ -301,9 +311,9 @@ int run_model(const parameters& p, const laws<M>& law) {
       "fall_max_rise_pct=%.2f hold_velocity=%g cracks_at_peak=%llu cracks_at_hold=%llu "
       "cracks_at_end=%llu last_crack_after_hold_steps=%llu\n",
       sim.st.particles.size(), bonds, static_cast<long long>(p.model.seed), p.damping.c_str(),
-      p.model.damping_ratio, p.local_damping_alpha, dt, transits * 1e6, peak / 1e6,
-      static_cast<unsigned long long>(c1[ip].step), static_cast<unsigned long long>(held.step),
-      100 * held.axial_stress / peak, collapsed ? 1 : 0,
+      p.model.damping_ratio, p.local_damping_alpha, p.bond_strength_weibull, dt, transits * 1e6,
+      peak / 1e6, static_cast<unsigned long long>(c1[ip].step),
+      static_cast<unsigned long long>(held.step), 100 * held.axial_stress / peak, collapsed ? 1 : 0,
       static_cast<unsigned long long>(hold_steps), 100 * c.back().axial_stress / peak,
       steps_below(c, from, peak, 0.9), steps_below(c, from, peak, 0.75),
       steps_below(c, from, peak, 0.6), steps_below(c, from, peak, 0.5), f.points, 100 * f.max_drop,
@@ -323,14 +333,33 @@ int run_model(const parameters& p, const laws<M>& law) {
   return 0;
 }
 
+/// The paper's contacts with the bond law `bond` and the damper `damper`.
+template <class Bond, class Damper>
+int run_with(const parameters& p, const Bond& bond, const Damper& damper) {
+  using M = model<Bond, contact::hertz_line<>, Damper>;
+  laws<M> law;
+  law.bond = bond;
+  law.contact = p.model.make_laws().contact;
+  law.damper = damper;
+  return run_model<M>(p, law);
+}
+
+template <class Bond>
+int run_with_bond(const parameters& p, const Bond& bond) {
+  if (p.damping == "viscous") return run_with(p, bond, p.model.make_laws().damper);
+  damping::local_cundall local;
+  local.alpha = p.local_damping_alpha;
+  return run_with(p, bond, local);
+}
+
 int run(const parameters& p) {
-  if (p.damping == "viscous") return run_model<paper_model>(p, p.model.make_laws());
-  const auto paper = p.model.make_laws();
-  laws<local_damping_model> law;
-  law.bond = paper.bond;
-  law.contact = paper.contact;
-  law.damper.alpha = p.local_damping_alpha;
-  return run_model<local_damping_model>(p, law);
+  const bond::timoshenko_beam paper = p.model.make_laws().bond;
+  if (p.bond_strength_weibull == 0) return run_with_bond(p, paper);
+  bond::weibull_strength<bond::timoshenko_beam> scattered;
+  scattered.law = paper;
+  scattered.modulus = p.bond_strength_weibull;
+  scattered.seed = static_cast<std::uint64_t>(p.bond_strength_seed);
+  return run_with_bond(p, scattered);
 }
 
 }  // namespace

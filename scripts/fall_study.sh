@@ -5,7 +5,9 @@
 # sweep program, benchmarks/data/fall_study/radial.json), and how fast the specimen collapses by
 # itself with the platen held still after the peak (benchmarks/fall_study.cpp), against the
 # damping ratio and with Cundall's local damping in place of the dashpots; the rollback's trials
-# in the interval at the peak. Prints the tables. About 25 minutes on 2 cores.
+# in the interval at the peak; the held platen and the rollback with the bonds' strengths
+# scattered (Weibull moduli 2-10, at 2,001 disks and at the paper's size). Prints the tables.
+# About 45 minutes on 2 cores.
 #
 #   bash scripts/fall_study.sh [OUT]   (OUT: default out/fall_study)
 #
@@ -20,7 +22,7 @@ build=${BUILD:-build}
 [ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" --target paper_ucs sweep benchmark.fall_study -j"$jobs"
 
-mkdir -p "$out/hold" "$out/trials"
+mkdir -p "$out/hold" "$out/trials" "$out/scatter"
 # Exit status 3: some runs failed (a rollback that gives up is one of the results); go on.
 rc=0
 "$build/examples/sweep" --file benchmarks/data/fall_study/radial.json --jobs "$jobs" \
@@ -33,7 +35,9 @@ rc=0
 #    damping instead of the dashpots;
 #  - the rollback with its platen speed limit lowered, with the dashpots and with local damping:
 #    the fall's intervals accepted out of tolerance, which paper_ucs does not report;
-#  - every trial of the rollback at its defaults.
+#  - every trial of the rollback at its defaults;
+#  - the bonds' strengths scattered (--bond_strength_weibull): the platen held, and the rollback
+#    at its defaults on 2,001 disks and at the paper's size.
 runs=$(
   for s in 1 2; do
     for d in 0.25 0.5 1 2 4; do
@@ -49,6 +53,13 @@ runs=$(
       echo "hold/control_seed-${s}_local-0.7_max_velocity-$v out --mode control --seed $s --damping local --loading_max_velocity $v --loading_record_every 50"
     done
     echo "trials/seed-$s out --mode control --seed $s --loading_record_every 50 --trials {f}.csv"
+    for m in 2 3 5 10; do
+      echo "scatter/hold_seed-${s}_weibull-$m txt --seed $s --bond_strength_weibull $m"
+      echo "scatter/control_seed-${s}_weibull-$m out --mode control --seed $s --bond_strength_weibull $m --loading_record_every 50"
+    done
+    for m in 3 5; do
+      echo "scatter/control-9457_seed-${s}_weibull-$m out --mode control --particles 9457 --seed $s --bond_strength_weibull $m --loading_record_every 50"
+    done
   done
 )
 echo "$runs" | while read -r stem ext flags; do
@@ -206,4 +217,29 @@ for seed in (1, 2):
             print(f"| {seed} | {float(key) * 1e6:.1f} | {r['trial']} "
                   f"| {float(r['platen_velocity_m_s']):.3f} | {float(r['error_over_scale']):+.3f} "
                   f"| {100 * float(r['axial_stress_MPa']) / peak:.1f} | {r['cracks']} |")
+
+print("\n## Bond strengths scattered (Weibull modulus m, mean 1): the platen held still after "
+      "the peak, and the rollback at its defaults, recorded every 50 steps\n")
+print("| seed | m | held: peak (MPa) | held: steps from above 95% to 75% | 50% "
+      "| held: end (% peak, steps held) | rollback: disks | UCS (MPa) | points | intervals "
+      "| out of tolerance | max drop (% peak) | max rise (% peak) | verdict |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+sc = os.path.join(out, "scatter")
+def kv_of(path):
+    return dict(p.split("=", 1) for p in open(path).read().split()) if os.path.exists(path) else None
+for size in ("", "-9457"):
+    for seed in (1, 2):
+        for m in (2, 3, 5, 10):
+            c = kv_of(os.path.join(sc, f"control{size}_seed-{seed}_weibull-{m}.out"))
+            if c is None:
+                continue
+            h = kv_of(os.path.join(sc, f"hold_seed-{seed}_weibull-{m}.txt")) if not size else None
+            held = (f"{float(h['peak_MPa']):.1f} | {reached(h['to_75_steps'])} "
+                    f"| {reached(h['to_50_steps'])} | {h['end_stress_pct']}, {h['hold_steps_run']}"
+                    if h else "- | - | - | -")
+            disks = "9457 asked" if size else "2001" if seed == 1 else "1988"
+            print(f"| {seed} | {m} | {held} | {disks} | {float(c['ucs_MPa']):.1f} "
+                  f"| {c['fall_points']} | {c['fall_intervals']} "
+                  f"| {c['fall_intervals_out_of_tolerance']} | {c['fall_max_drop_pct']} "
+                  f"| {c['fall_max_rise_pct']} | {c['behaviour']} |")
 EOF
