@@ -953,7 +953,11 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "out of tolerance; from the last accepted point before the fall, the trials that "
              "keep the radial strain within its tolerance unload the specimen to 28-72% of the "
              "peak within one interval (`fall_study --trials`); at 9,457 disks (seed 1) 3 bursts "
-             "of 155-182 cracks, with reloading to 96-100% of the peak between them");
+             "of 155-182 cracks, with reloading to 96-100% of the peak between them; with the "
+             "bonds' strengths scattered (Weibull m = 2-10, `fall_study --bond_strength_weibull`) "
+             "the held specimen stops by itself at 58-97% of the peak for m <= 5, and the "
+             "rollback still falls within one interval, in bursts, or with the radial strain out "
+             "of tolerance");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();
