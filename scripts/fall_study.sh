@@ -7,7 +7,7 @@
 # damping ratio and with Cundall's local damping in place of the dashpots; the rollback's trials
 # in the interval at the peak; the held platen and the rollback with the bonds' strengths
 # scattered (Weibull moduli 2-10, at 2,001 disks and at the paper's size). Prints the tables.
-# About 45 minutes on 2 cores.
+# About 55 minutes on 2 cores.
 #
 #   bash scripts/fall_study.sh [OUT]   (OUT: default out/fall_study)
 #
@@ -60,6 +60,13 @@ runs=$(
     for m in 3 5; do
       echo "scatter/control-9457_seed-${s}_weibull-$m out --mode control --particles 9457 --seed $s --bond_strength_weibull $m --loading_record_every 50"
     done
+  done
+  # The scattered specimen under the rollback with a lower speed limit and longer intervals
+  # (seed, m, interval (0: the default rule), speed limit).
+  for j in "1 5 0 1" "1 5 0 0.3" "1 3 0 0.3" "1 2 0 0.3" "2 3 0 0.3" "1 5 5000 10" "1 5 5000 0.3" \
+    "1 5 20000 10" "1 5 20000 0.3"; do
+    set -- $j
+    echo "scatter/limits_seed-$1_weibull-$2_interval-$3_v-$4 out --mode control --seed $1 --bond_strength_weibull $2 --loading_interval $3 --loading_max_velocity $4 --loading_record_every 50"
   done
 )
 echo "$runs" | while read -r stem ext flags; do
@@ -242,4 +249,18 @@ for size in ("", "-9457"):
                   f"| {c['fall_points']} | {c['fall_intervals']} "
                   f"| {c['fall_intervals_out_of_tolerance']} | {c['fall_max_drop_pct']} "
                   f"| {c['fall_max_rise_pct']} | {c['behaviour']} |")
+
+print("\n## Bond strengths scattered: the rollback with a lower speed limit and longer intervals "
+      "(interval 0: the default rule, 1,000 steps here)\n")
+print("| seed | m | interval (steps) | V (m/s) | UCS (MPa) | points | intervals | out of tolerance "
+      "| max drop (% peak) | max rise (% peak) | verdict |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for fn in sorted(f for f in os.listdir(sc) if f.startswith("limits_") and f.endswith(".out")):
+    c = kv_of(os.path.join(sc, fn))
+    parts = dict(x.split("-", 1) for x in fn[len("limits_"):-len(".out")].split("_"))
+    verdict = "control failure" if c["control_failure"] == "1" else c["behaviour"]
+    print(f"| {c['seed']} | {parts['weibull']} | {parts['interval']} | {parts['v']} "
+          f"| {float(c['ucs_MPa']):.1f} | {c['fall_points']} | {c['fall_intervals']} "
+          f"| {c['fall_intervals_out_of_tolerance']} | {c['fall_max_drop_pct']} "
+          f"| {c['fall_max_rise_pct']} | {verdict} |")
 EOF
