@@ -982,7 +982,8 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "brazilian-strength), `paper_brazilian` at the paper's size on each case's "
              "parameters (seed 1): 12-17 shear cracks before the peak at ratios 10 and 5, 63-102 "
              "at 2 and 1; ratio 1 with tau_c x4 breaks in tension (10 shear cracks) and gives "
-             "0.52 sigma_c");
+             "0.52 sigma_c; with Table 4's own ratio-1 parameters (nu_p 0.2) 112 of 179 break in "
+             "shear (0.21 sigma_c): the calibrated nu_p < 0 is not the cause");
   }
   diff_row("radial control: post-peak crack energy in the best band", "no band",
            f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",
