@@ -27,6 +27,7 @@
 #include <rockdem/io/program.hpp>
 #include <rockdem/io/svg.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
+#include <rockdem/specimen/bond_removal.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -35,7 +36,6 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -95,21 +95,6 @@ struct row {
   double E_GPa = NAN, E_over_Ep = NAN, nu = NAN, ucs_MPa = NAN;
 };
 
-// Remove round(fraction x bonds) bonds drawn without replacement (a partial Fisher-Yates shuffle
-// on a generator seeded from the packing seed); the rest stay sorted.
-void remove_bonds(specimen::packing& pk, double fraction, std::uint64_t seed) {
-  auto& b = pk.bonds;
-  const auto n = b.size();
-  const auto drop = static_cast<std::size_t>(std::llround(fraction * static_cast<double>(n)));
-  std::mt19937_64 g(0x9e3779b97f4a7c15ULL ^ seed);
-  for (std::size_t k = 0; k < drop; ++k) {
-    const std::size_t j = k + static_cast<std::size_t>(g() % (n - k));
-    std::swap(b[k], b[j]);
-  }
-  b.erase(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(drop));
-  std::sort(b.begin(), b.end());
-}
-
 row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
   lab::specimen_options so = p.model.make_specimen();
   so.seed = seed;
@@ -119,7 +104,7 @@ row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
   if (v.tolerance_r_min > 0) pp.contact_tolerance = v.tolerance_r_min * r_min;
   specimen::packing pk = specimen::pack(specimen::rectangle{so.width, so.height}, pp);
   lab::apply_particle_order(pk, so.order);
-  if (v.removed > 0) remove_bonds(pk, v.removed, seed);
+  specimen::remove_bonds(pk, v.removed, seed);
   const specimen::packing_stats st = specimen::stats(pk);
 
   row out;

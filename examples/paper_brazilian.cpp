@@ -114,11 +114,7 @@ std::string brazilian_csv(const std::vector<measure::curve_point>& curve, double
 int run(parameters& p) {
   const fs::path out = io::make_output_directory(p.out);
 
-  lab::disk_options so;
-  so.diameter = p.diameter_mm * 1e-3;
-  so.particles = static_cast<std::size_t>(p.model.particles);
-  so.seed = static_cast<std::uint64_t>(p.model.seed);
-  so.order = p.model.particle_order;
+  const lab::disk_options so = p.model.make_disk(p.diameter_mm * 1e-3);
   const double D = so.diameter;
   const lab::packed_specimen pk = lab::pack_disk(so);
   std::fprintf(stderr,

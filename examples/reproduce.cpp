@@ -908,7 +908,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
            "([packing-study.md](packing-study.md)); the arrangement: untested");
   diff_row("Brazilian strength with Table 2's parameters (MPa)", f(T3.brazilian, 2),
            f(r.t2_brazilian / 1e6, 2), pct(r.t2_brazilian, T3.brazilian * 1e6), "as E: the packing",
-           "untested");
+           "a quarter of the bonds removed at random (`paper_brazilian --removed_bonds 0.25`, "
+           "coordination 3.56) gives 16.10 MPa at the paper's size (seed 1), +3.8% "
+           "([packing-study.md](packing-study.md))");
   if (r.paper_size > 0)
     diff_row("E with Table 2's parameters at " + std::to_string(r.paper_size_t2.stats.particles) +
                  " disks (GPa)",

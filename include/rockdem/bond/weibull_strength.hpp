@@ -56,7 +56,7 @@ struct weibull_strength {
   void validate() const {
     law.validate();
     if (!(modulus > 0.0 && modulus <= 1000.0))
-      detail::throw_range("bond_strength_weibull_modulus", modulus, "(0, 1000]");
+      rockdem::detail::throw_range("bond_strength_weibull_modulus", modulus, "(0, 1000]");
   }
 
   /// @brief The factor of a bond between radii ra, rb formed at distance d0.

@@ -19,6 +19,7 @@
 #include "rockdem/core/error.hpp"
 #include "rockdem/lab/ucs.hpp"
 #include "rockdem/measure/curve.hpp"
+#include "rockdem/specimen/bond_removal.hpp"
 #include "rockdem/specimen/constructive_packing.hpp"
 
 #include <chrono>
@@ -47,12 +48,15 @@ struct disk_options {
   double r_max = 0.6e-3;      ///< m (used when particles = 0; the ratio is kept when scaling)
   std::uint64_t seed = 1;
   std::string order = "rows";  ///< particle numbering (validate_particle_order)
+  double removed_bonds = 0;    ///< specimen_options::removed_bonds
 
   void validate() const {
     require_positive("diameter", diameter);
     require_positive("r_min", r_min);
     if (!(r_max >= r_min)) detail::throw_range("r_max", r_max, "[r_min, inf)");
     validate_particle_order(order);
+    if (!(removed_bonds >= 0.0 && removed_bonds < 1.0))
+      detail::throw_range("removed_bonds", removed_bonds, "[0, 1)");
   }
   /// @brief The radii actually used: for a particle count, radii_for_count on the disk's area
   /// pi D^2 / 4 with r_max / r_min kept (2 by default, as the UCS model).
@@ -63,7 +67,8 @@ struct disk_options {
   }
 };
 
-/// @brief Pack the disk of diameter D centred at (D/2, D/2), every touching pair a bond.
+/// @brief Pack the disk of diameter D centred at (D/2, D/2), every touching pair a bond (less
+/// `removed_bonds` of them).
 inline packed_specimen pack_disk(const disk_options& o) {
   o.validate();
   packed_specimen p;
@@ -72,6 +77,7 @@ inline packed_specimen pack_disk(const disk_options& o) {
   p.packing = specimen::pack(specimen::circle{o.diameter},
                              specimen::packing_params{p.r_min, p.r_max, o.seed});
   apply_particle_order(p.packing, o.order);
+  specimen::remove_bonds(p.packing, o.removed_bonds, o.seed);
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   p.stats = specimen::stats(p.packing);
   return p;

@@ -799,12 +799,7 @@ inline macro_properties run_macro_test(const macro_test_settings& s, const micro
       out.poissons_ratio = r.elastic->poissons_ratio;
     }
   } else {
-    disk_options d;
-    d.diameter = s.diameter;
-    d.particles = static_cast<std::size_t>(p.particles);
-    d.seed = static_cast<std::uint64_t>(p.seed);
-    d.order = p.particle_order;
-    const packed_specimen pk = pack_disk(d);
+    const packed_specimen pk = pack_disk(p.make_disk(s.diameter));
     auto test = make_brazilian_test<paper_model>(
         pk.packing, s.diameter, p.make_laws(), p.make_settings(), p.make_platen(),
         static_cast<std::uint64_t>(s.brazilian_record_every));

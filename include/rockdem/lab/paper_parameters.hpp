@@ -5,6 +5,7 @@
 
 #include "rockdem/boundary/platen.hpp"
 #include "rockdem/io/options.hpp"
+#include "rockdem/lab/brazilian.hpp"
 #include "rockdem/lab/ucs.hpp"
 #include "rockdem/sim/model.hpp"
 #include "rockdem/sim/simulation.hpp"
@@ -28,6 +29,7 @@ struct paper_parameters {
   double time_step_fraction = 0.8;
   std::int64_t threads = 1;             ///< worker threads; results are bit-identical for any count
   std::string particle_order = "rows";  ///< specimen_options::order
+  double removed_bonds = 0;             ///< specimen_options::removed_bonds
 
   /// @brief Register the parameters under their flag / config-key names; `rectangle` adds the
   /// specimen's width and height, `platens` the platen material (a test without platens or of
@@ -39,7 +41,11 @@ struct paper_parameters {
         .choice("particle_order", particle_order, {"packing", "rows", "hilbert"},
                 "particle numbering: 'rows' (the default: a bond's disks at most two rows apart in "
                 "memory), 'packing' (the packer's placement order) or 'hilbert' (along a Hilbert "
-                "curve); the same specimen, the sums in another order");
+                "curve); the same specimen, the sums in another order")
+        .real("removed_bonds", removed_bonds, 0, 0.999,
+              "fraction of the packing's bonds removed at random (0: every touching pair "
+              "bonded, as section 4.1; 0.25 brings E and UCS to Table 3's from Table 2's "
+              "parameters, docs/packing-study.md)");
     if (rectangle)
       o.real("width_mm", width_mm, 0, 1e4, "specimen width, mm", true)
           .real("height_mm", height_mm, 0, 1e4, "specimen height, mm", true);
@@ -93,7 +99,18 @@ struct paper_parameters {
     so.particles = static_cast<std::size_t>(particles);
     so.seed = static_cast<std::uint64_t>(seed);
     so.order = particle_order;
+    so.removed_bonds = removed_bonds;
     return so;
+  }
+  /// @brief The Brazilian disk of diameter D (m) packed from these parameters.
+  disk_options make_disk(double diameter) const {
+    disk_options d;
+    d.diameter = diameter;
+    d.particles = static_cast<std::size_t>(particles);
+    d.seed = static_cast<std::uint64_t>(seed);
+    d.order = particle_order;
+    d.removed_bonds = removed_bonds;
+    return d;
   }
 };
 

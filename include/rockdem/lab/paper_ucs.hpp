@@ -109,7 +109,7 @@ template <class Ar, class P>
 void describe(Ar& ar, P& p) {
   auto& [particles, seed, width_mm, height_mm, youngs_GPa, poisson, tensile_MPa, shear_MPa, density,
          friction, wall_youngs_GPa, wall_poisson, wall_friction, damping_ratio, time_step_fraction,
-         threads, particle_order] = p;
+         threads, particle_order, removed_bonds] = p;
   ar(particles, "particles");
   ar(seed, "seed");
   ar(width_mm, "width_mm");
@@ -127,6 +127,7 @@ void describe(Ar& ar, P& p) {
   ar(time_step_fraction, "time_step_fraction");
   ar(threads, "threads");
   ar(particle_order, "particle_order");
+  ar(removed_bonds, "removed_bonds");
 }
 
 /// @brief Field list of loading_options, for checkpoints, as for paper_parameters.
@@ -187,9 +188,10 @@ struct paper_ucs_section {
   }
 };
 
-/// @brief Format of the `paper_ucs` section: 2, with loading_options' response_memory and
-/// correction; a file of version 1 (without them) is refused by name.
-inline constexpr std::uint32_t paper_ucs_section_version = 2;
+/// @brief Format of the `paper_ucs` section: 3, with paper_parameters' removed_bonds (2 added
+/// loading_options' response_memory and correction); a file of an earlier version is refused by
+/// name.
+inline constexpr std::uint32_t paper_ucs_section_version = 3;
 
 inline paper_ucs_section read_paper_ucs_section(const io::run_checkpoint& c) {
   paper_ucs_section s;

@@ -7,6 +7,7 @@
 #include "rockdem/lab/rig.hpp"
 #include "rockdem/measure/curve.hpp"
 #include "rockdem/sim/build.hpp"
+#include "rockdem/specimen/bond_removal.hpp"
 #include "rockdem/specimen/constructive_packing.hpp"
 
 #include <chrono>
@@ -46,6 +47,9 @@ struct specimen_options {
   double r_max = 0.6e-3;      ///< m (used when particles = 0; the ratio is kept when scaling)
   std::uint64_t seed = 1;
   std::string order = "rows";  ///< particle numbering (validate_particle_order)
+  /// fraction of the bonds removed at random (specimen::remove_bonds); 0: every touching pair
+  /// bonded, as section 4.1
+  double removed_bonds = 0;
 
   void validate() const {
     require_positive("width", width);
@@ -53,6 +57,8 @@ struct specimen_options {
     require_positive("r_min", r_min);
     if (!(r_max >= r_min)) detail::throw_range("r_max", r_max, "[r_min, inf)");
     validate_particle_order(order);
+    if (!(removed_bonds >= 0.0 && removed_bonds < 1.0))
+      detail::throw_range("removed_bonds", removed_bonds, "[0, 1)");
   }
   /// @brief The radii actually used.
   std::pair<double, double> radii() const {
@@ -77,6 +83,7 @@ inline packed_specimen pack_rectangle(const specimen_options& o) {
   p.packing = specimen::pack(specimen::rectangle{o.width, o.height},
                              specimen::packing_params{p.r_min, p.r_max, o.seed});
   apply_particle_order(p.packing, o.order);
+  specimen::remove_bonds(p.packing, o.removed_bonds, o.seed);
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   p.stats = specimen::stats(p.packing);
   return p;
