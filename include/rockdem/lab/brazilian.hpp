@@ -55,8 +55,7 @@ struct disk_options {
     require_positive("r_min", r_min);
     if (!(r_max >= r_min)) detail::throw_range("r_max", r_max, "[r_min, inf)");
     validate_particle_order(order);
-    if (!(removed_bonds >= 0.0 && removed_bonds < 1.0))
-      detail::throw_range("removed_bonds", removed_bonds, "[0, 1)");
+    specimen::require_removed_fraction(removed_bonds);
   }
   /// @brief The radii actually used: for a particle count, radii_for_count on the disk's area
   /// pi D^2 / 4 with r_max / r_min kept (2 by default, as the UCS model).

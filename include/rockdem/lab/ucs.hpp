@@ -57,8 +57,7 @@ struct specimen_options {
     require_positive("r_min", r_min);
     if (!(r_max >= r_min)) detail::throw_range("r_max", r_max, "[r_min, inf)");
     validate_particle_order(order);
-    if (!(removed_bonds >= 0.0 && removed_bonds < 1.0))
-      detail::throw_range("removed_bonds", removed_bonds, "[0, 1)");
+    specimen::require_removed_fraction(removed_bonds);
   }
   /// @brief The radii actually used.
   std::pair<double, double> radii() const {

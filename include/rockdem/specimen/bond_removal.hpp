@@ -15,6 +15,12 @@
 
 namespace rockdem::specimen {
 
+/// @brief Require a removed fraction in [0, 1), named `removed_bonds` in the error.
+inline void require_removed_fraction(double fraction) {
+  if (!(fraction >= 0.0 && fraction < 1.0))
+    rockdem::detail::throw_range("removed_bonds", fraction, "[0, 1)");
+}
+
 /// @brief Remove round(fraction x bonds) of the packing's bonds, drawn without replacement (a
 /// partial Fisher-Yates shuffle on a 64-bit Mersenne Twister seeded from `seed`); the rest stay
 /// sorted. The disks stay where they are, so the geometry and the porosity are the packing's and
@@ -22,8 +28,7 @@ namespace rockdem::specimen {
 /// meet through the contact law. Section 4.1 of the paper bonds every touching pair: this is a
 /// variant of it, 0 leaves the packing as it is.
 inline void remove_bonds(packing& pk, double fraction, std::uint64_t seed) {
-  if (!(fraction >= 0.0 && fraction < 1.0))
-    rockdem::detail::throw_range("removed_bonds", fraction, "[0, 1)");
+  require_removed_fraction(fraction);
   auto& b = pk.bonds;
   const std::size_t n = b.size();
   const auto drop = static_cast<std::size_t>(std::llround(fraction * static_cast<double>(n)));
