@@ -7,6 +7,7 @@
 
 #include "rockdem/core/types.hpp"
 
+#include <cmath>
 #include <type_traits>
 
 namespace rockdem {
@@ -57,6 +58,43 @@ T zero_of() {
     return T(0);
   else
     return T::Zero();
+}
+
+/// @brief The magnitude of a space's number or vector (|w| of a plane's spin, |v| of a vector).
+template <class T>
+double magnitude(const T& v) {
+  if constexpr (std::is_arithmetic_v<T>)
+    return std::abs(v);
+  else
+    return v.norm();
+}
+
+/// @brief The dot product of two of a space's numbers or vectors (a spin with a spin, a vector
+/// with a vector).
+template <class T>
+double dot_of(const T& a, const T& b) {
+  if constexpr (std::is_arithmetic_v<T>)
+    return a * b;
+  else
+    return a.dot(b);
+}
+
+/// @brief The number of components of a space's number (1) or vector, and component k of it.
+template <class T>
+inline constexpr int components_of = [] {
+  if constexpr (std::is_arithmetic_v<T>)
+    return 1;
+  else
+    return static_cast<int>(T::SizeAtCompileTime);
+}();
+template <class T>
+auto& component(T& v, int k) {
+  if constexpr (std::is_arithmetic_v<std::remove_const_t<T>>) {
+    (void)k;
+    return v;
+  } else {
+    return v[k];
+  }
 }
 
 /// @brief Whether the engine steps scenes of dimension D: whether space<D> is defined.

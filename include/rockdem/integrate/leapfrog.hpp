@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace rockdem::integrate {
 
@@ -46,6 +47,30 @@ template <bool Rot, class T>
     u1 = (a00 * r1 - a01 * r0) * inv_det;
     u2 = T{};
   }
+}
+
+/// @brief The implicit increment (du, dw) of one particle from its block in the plane
+/// (core/space.hpp), its load (f, tq) and ci = dt / m, cj = dt / I. A space whose block is
+/// another type supplies its own overload beside it.
+template <bool Rot>
+inline void implicit_update(const damping_block& b, double ci, double cj, const vec2& f, double tq,
+                            vec2& du, double& dw) {
+  double u0, u1, u2;
+  implicit_increment<Rot>(ci, cj, f.x(), f.y(), tq, double{b.xx}, double{b.xy}, double{b.yy},
+                          double{b.xw}, double{b.yw}, double{b.ww}, u0, u1, u2);
+  du = vec2(u0, u1);
+  dw = u2;
+}
+
+/// @brief Cundall's local damping of a load component, f -= alpha |f| sign(u), against the
+/// velocity component u: on a number, or component by component on a vector.
+inline double local_sign(double v) { return (v > 0) - (v < 0); }
+inline void local_damp(double& f, double u, double alpha) {
+  f -= alpha * std::abs(f) * local_sign(u);
+}
+template <class V>
+void local_damp(V& f, const V& u, double alpha) {
+  for (Eigen::Index k = 0; k < f.size(); ++k) local_damp(f[k], u[k], alpha);
 }
 
 /// @brief The instability detector's bookkeeping for particle i, whose step moved it
@@ -105,18 +130,18 @@ struct leapfrog {
   static constexpr int order = 2;
   static constexpr const char* name = "leapfrog";
 
-  template <bool Rot, bool Implicit>
-  static update_report advance(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
-                               double local_alpha) {
+  template <bool Rot, bool Implicit, class Space>
+  static update_report advance(particle_store<Rot, Space>& p, loads<Rot, Implicit, Space>& l,
+                               double dt, double local_alpha) {
     return advance(p, l, dt, local_alpha, 0, p.size());
   }
 
   /// @brief The update of particles [first, last) only (the step runs ranges in parallel).
   /// wide_lanes: the implicit groups may run on AVX2, 4 particles a group (the caller has
   /// checked the processor: settings::wide_lanes); the same bits either way.
-  template <bool Rot, bool Implicit>
-  static update_report advance(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
-                               double local_alpha, std::size_t first, std::size_t last,
+  template <bool Rot, bool Implicit, class Space>
+  static update_report advance(particle_store<Rot, Space>& p, loads<Rot, Implicit, Space>& l,
+                               double dt, double local_alpha, std::size_t first, std::size_t last,
                                bool wide_lanes = false) {
     if (local_alpha > 0) return update<true>(p, l, dt, local_alpha, first, last, wide_lanes);
     return update<false>(p, l, dt, 0.0, first, last, wide_lanes);
@@ -126,26 +151,30 @@ private:
   /// @brief x += dt v (and theta += dt w) for particle i at its new velocity, and the instability
   /// detector's bookkeeping: the step's move in radii, dt |v| / r + dt |w|, compared as
   /// dt |v| + dt |w| r against the largest so far times r.
-  template <bool Rot>
-  [[gnu::always_inline]] static void move(particle_store<Rot>& p, std::size_t i, double dt,
+  template <bool Rot, class Space>
+  [[gnu::always_inline]] static void move(particle_store<Rot, Space>& p, std::size_t i, double dt,
                                           update_report& rep) {
     p.x[i] += dt * p.v[i];
     if constexpr (Rot) p.rot.theta[i] += dt * p.rot.omega[i];
     const double r = p.r[i];
     double move_r = dt * p.v[i].norm();
-    if constexpr (Rot) move_r += dt * std::abs(p.rot.omega[i]) * r;
+    if constexpr (Rot) move_r += dt * magnitude(p.rot.omega[i]) * r;
     detail::report_move(rep, i, move_r, r);
   }
 
-  template <bool Local, bool Rot, bool Implicit>
-  static update_report update(particle_store<Rot>& p, loads<Rot, Implicit>& l, double dt,
-                              double local_alpha, std::size_t first, std::size_t last,
+  template <bool Local, bool Rot, bool Implicit, class Space>
+  static update_report update(particle_store<Rot, Space>& p, loads<Rot, Implicit, Space>& l,
+                              double dt, double local_alpha, std::size_t first, std::size_t last,
                               [[maybe_unused]] bool wide_lanes) {
+    using vector = typename Space::vector;
+    using spin = typename Space::spin;
     update_report rep;
     rep.worst = first;
     std::size_t i = first;
 #if defined(__GNUC__)
-    if constexpr (Implicit && !Local) {
+    // The implicit groups are the plane's lanes (leapfrog_group.inl); any other space runs the
+    // particle loop below.
+    if constexpr (Implicit && !Local && std::is_same_v<Space, space<2>>) {
 #if defined(ROCKDEM_AVX2_COPIES)
       if (wide_lanes)
         i = detail::avx2::implicit_groups(p, l, dt, first, last, rep);
@@ -155,13 +184,12 @@ private:
     }
 #endif
     for (; i < last; ++i) {
-      vec2 f = l.f[i];
-      double tq = 0;
+      vector f = l.f[i];
+      spin tq = zero_of<spin>();
       if constexpr (Rot) tq = l.torque[i];
       if constexpr (Local) {  // Cundall's local damping, against the current velocity
-        f.x() -= local_alpha * std::abs(f.x()) * sign(p.v[i].x());
-        f.y() -= local_alpha * std::abs(f.y()) * sign(p.v[i].y());
-        if constexpr (Rot) tq -= local_alpha * std::abs(tq) * sign(p.rot.omega[i]);
+        detail::local_damp(f, p.v[i], local_alpha);
+        if constexpr (Rot) detail::local_damp(tq, p.rot.omega[i], local_alpha);
       }
       const double im = p.inv_mass[i];
       if constexpr (Implicit) {
@@ -169,16 +197,14 @@ private:
         // through by M. The doubled own block makes every mode of the damping operator decay
         // monotonically (eigenvalues in [0, 1]: no sign flip, so a critically damped pair does
         // not overshoot) and an isolated dashpot exactly implicit.
-        const damping_block& b = l.block[i];
         const double ci = dt * im;
         double cj = 0;
         if constexpr (Rot) cj = dt * p.rot.inv_inertia[i];
-        double u0, u1, u2;
-        detail::implicit_increment<Rot>(ci, cj, f.x(), f.y(), tq, double{b.xx}, double{b.xy},
-                                        double{b.yy}, double{b.xw}, double{b.yw}, double{b.ww}, u0,
-                                        u1, u2);
-        p.v[i] += vec2(u0, u1);
-        if constexpr (Rot) p.rot.omega[i] += u2;
+        vector du;
+        spin dw;
+        detail::implicit_update<Rot>(l.block[i], ci, cj, f, tq, du, dw);
+        p.v[i] += du;
+        if constexpr (Rot) p.rot.omega[i] += dw;
       } else {
         p.v[i] += (dt * im) * f;
         if constexpr (Rot) p.rot.omega[i] += dt * p.rot.inv_inertia[i] * tq;
@@ -187,8 +213,6 @@ private:
     }
     return rep;
   }
-
-  static double sign(double v) { return (v > 0) - (v < 0); }
 };
 
 static_assert(Integrator<leapfrog>);

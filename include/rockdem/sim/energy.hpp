@@ -27,7 +27,7 @@ double kinetic_energy(const simulation<M>& sim) {
     e += 0.5 * p.mass(i) * p.v[i].squaredNorm();
     if constexpr (M::rotational)
       if (p.rot.inv_inertia[i] > 0)
-        e += 0.5 * p.rot.omega[i] * p.rot.omega[i] / p.rot.inv_inertia[i];
+        e += 0.5 * dot_of(p.rot.omega[i], p.rot.omega[i]) / p.rot.inv_inertia[i];
   }
   return e;
 }
@@ -37,8 +37,9 @@ double kinetic_energy(const simulation<M>& sim) {
 /// velocities one step earlier than the current ones (`omega_before` is ignored without
 /// rotation). Leapfrog conserves this plus the strain energy at x(n) exactly for linear springs.
 template <class M>
-double kinetic_energy_centred(const simulation<M>& sim, const std::vector<vec2>& v_before,
-                              const std::vector<double>& omega_before) {
+double kinetic_energy_centred(const simulation<M>& sim,
+                              const std::vector<typename M::space::vector>& v_before,
+                              const std::vector<typename M::space::spin>& omega_before) {
   const auto& p = sim.st.particles;
   double e = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -46,7 +47,7 @@ double kinetic_energy_centred(const simulation<M>& sim, const std::vector<vec2>&
     e += 0.5 * p.mass(i) * p.v[i].dot(v_before[i]);
     if constexpr (M::rotational)
       if (p.rot.inv_inertia[i] > 0)
-        e += 0.5 * p.rot.omega[i] * omega_before[i] / p.rot.inv_inertia[i];
+        e += 0.5 * dot_of(p.rot.omega[i], omega_before[i]) / p.rot.inv_inertia[i];
   }
   return e;
 }
@@ -54,7 +55,7 @@ double kinetic_energy_centred(const simulation<M>& sim, const std::vector<vec2>&
 /// @brief Elastic energy of the intact bonds (normal, shear, rotational springs) with the
 /// particles at `x` (the bond histories as they stand).
 template <class M>
-double bond_energy(const simulation<M>& sim, const std::vector<vec2>& x) {
+double bond_energy(const simulation<M>& sim, const std::vector<typename M::space::vector>& x) {
   double e = 0;
   if constexpr (M::has_bonds) {
     for (const auto& bd : sim.st.bonds)
@@ -73,8 +74,8 @@ double bond_energy(const simulation<M>& sim) {
 /// with the particles at `x` and the platens through `wall_points` (one per platen; their
 /// normals as they stand).
 template <class M>
-double contact_energy(const simulation<M>& sim, const std::vector<vec2>& x,
-                      const std::vector<vec2>& wall_points) {
+double contact_energy(const simulation<M>& sim, const std::vector<typename M::space::vector>& x,
+                      const std::vector<typename M::space::vector>& wall_points) {
   double e = 0;
   if constexpr (M::has_contacts) {
     const auto& p = sim.st.particles;
@@ -94,7 +95,7 @@ double contact_energy(const simulation<M>& sim, const std::vector<vec2>& x,
 /// @brief Elastic energy of the unbonded contacts and the platen contacts as they stand.
 template <class M>
 double contact_energy(const simulation<M>& sim) {
-  std::vector<vec2> points;
+  std::vector<typename M::space::vector> points;
   points.reserve(sim.st.walls.size());
   for (const auto& w : sim.st.walls) points.push_back(w.point);
   return contact_energy(sim, sim.st.particles.x, points);

@@ -25,8 +25,8 @@ namespace detail {
 /// parts wa = g_a . u_a and wb = g_b . u_b of its relative velocity: its force at the current
 /// velocities, and with implicit damping its own blocks c g g^T (the integrator takes each
 /// particle's own part at the new velocity, integrate/leapfrog.hpp).
-template <class M>
-inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const pair_jacobian& g, double c,
+template <class M, class Jacobian>
+inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const Jacobian& g, double c,
                         double wa, double wb) {
   auto& l = w.load;
   l.add(a, -c * (wa + wb), g.ga, g.gra);
@@ -39,8 +39,8 @@ inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const pair_jacobian
 
 /// @brief A one-sided dashpot between particle p and a platen along Jacobian g (its particle
 /// side), the particle's part wp and the platen's part `wwall` of the relative velocity.
-template <class M>
-inline void add_wall_dashpot(scratch<M>& w, index_t p, const pair_jacobian& g, double c, double wp,
+template <class M, class Jacobian>
+inline void add_wall_dashpot(scratch<M>& w, index_t p, const Jacobian& g, double c, double wp,
                              double wwall) {
   auto& l = w.load;
   l.add(p, -c * (wp + wwall), g.ga, g.gra);
@@ -259,8 +259,10 @@ template <class M>
 void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t lo,
                    std::size_t hi, std::size_t limit, std::vector<std::size_t>& deferred) {
   if constexpr (M::has_contacts) {
+    using vector = typename M::space::vector;
+    using frames = frames_of<M>;
     contact_record<M>* const cs = sim.st.contacts.data();
-    const vec2* const x = sim.st.particles.x.data();
+    const vector* const x = sim.st.particles.x.data();
     const double* const r = sim.st.particles.r.data();
     const auto& law = sim.law.contact;
     const auto& gaps = sim.work.gaps;
@@ -277,7 +279,7 @@ void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std:
           deferred.push_back(q);
           continue;
         }
-        const vec2 dx = x[b] - x[a];
+        const vector dx = x[b] - x[a];
         const double d2 = dx.squaredNorm();
         const double reach = r[a] + r[b];
         if (d2 >= reach * reach) {
@@ -287,13 +289,13 @@ void contact_range(simulation<M>& sim, std::size_t first, std::size_t last, std:
         auto& p = sim.st.particles;
         auto& w = sim.work;
         const double d = std::sqrt(d2);
-        const contact_pair k = contact_pair::at(dx, d, r[a], r[b], reach - d);
-        const vec2 &n = k.n, &t = k.t;
-        const double wa = p.omega(a), wb = p.omega(b);
-        const double vs = M::tangential ? k.shear_rate(p.v[b] - p.v[a], wa, wb) : 0.0;
+        const typename frames::contact k = frames::contact::at(dx, d, r[a], r[b], reach - d);
+        const auto wa = p.omega(a), wb = p.omega(b);
+        typename frames::shear vs{};
+        if constexpr (M::tangential) vs = k.shear_rate(p.v[b] - p.v[a], wa, wb);
         const contact::force f = law.update(c.s, k.delta, vs, sim.dt);
-        w.load.add(a, 1.0, -f.fn * n - f.fs * t, -k.la * f.fs);
-        w.load.add(b, 1.0, f.fn * n + f.fs * t, -k.lb * f.fs);
+        w.load.add(a, 1.0, k.force_on_a(f), k.torque_on_a(f));
+        w.load.add(b, 1.0, k.force_on_b(f), k.torque_on_b(f));
         if constexpr (M::damper::viscous) {
           const double mij = detail::pair_mass_of<M>(p, a, b);
           const auto& dmp = sim.law.damper;
@@ -322,23 +324,24 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
     auto& p = st.particles;
     const auto& law = sim.law.contact;
     const double dt = sim.dt;
+    using frames = frames_of<M>;
     for (std::size_t k = first; k < last; ++k) {
       auto& c = st.wall_contacts[k];
       const boundary::platen& wall = st.walls[c.wall];
       const index_t i = c.p;
-      const wall_pair g = wall_pair::at(wall, p.x[i], p.r[i]);
+      const typename frames::wall g = frames::wall::at(wall, p.x[i], p.r[i]);
       auto& term = w.wall[k];
       term.touching = g.touching();
       if (!g.touching()) {
         law.reset_wall(c.s);
         continue;
       }
-      const vec2 &n = g.n, &t = g.t;
-      const double wi = p.omega(i);
-      const double vs = M::tangential ? g.shear_rate(p.v[i], wall.velocity, wi) : 0.0;
+      const auto wi = p.omega(i);
+      typename frames::shear vs{};
+      if constexpr (M::tangential) vs = g.shear_rate(p.v[i], wall.velocity, wi);
       const contact::force f = law.update_wall(c.s, wall, g.delta, vs, dt);
-      const vec2 spring = f.fn * n + f.fs * t;
-      w.load.add(i, 1.0, spring, -g.l * f.fs);
+      const auto spring = g.force(f);
+      w.load.add(i, 1.0, spring, g.torque(f));
       term.spring = spring;
       double cn = 0, cs = 0;
       if constexpr (M::damper::viscous) {
@@ -346,11 +349,11 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
         const double m = damping::pair_mass(p.mass(i), INFINITY);  // eq 8, rigid wall: 2 m
         cn = dmp.coefficient(m, f.kn);
         detail::add_wall_dashpot<M>(w, i, g.normal_jacobian(), cn, g.normal_part(p.v[i]),
-                                    -wall.velocity.dot(n));
+                                    g.wall_normal_part(wall.velocity));
         if constexpr (M::tangential) {
           cs = dmp.coefficient(m, f.ks);
           detail::add_wall_dashpot<M>(w, i, g.shear_jacobian(), cs, g.shear_part(p.v[i], wi),
-                                      -wall.velocity.dot(t));
+                                      g.wall_shear_part(wall.velocity));
         }
       }
       term.cn = cn;
@@ -383,20 +386,23 @@ template <class M>
 void wall_reactions(simulation<M>& sim) {
   auto& st = sim.st;
   auto& w = sim.work;
-  for (auto& wall : st.walls) wall.force = vec2::Zero();
+  for (auto& wall : st.walls) wall.force = zero_of<typename M::space::vector>();
   if constexpr (M::has_contacts) {
+    using frames = frames_of<M>;
     const auto& p = st.particles;
     for (std::size_t k = 0; k < w.wall.size(); ++k) {
       const auto& term = w.wall[k];
       if (!term.touching) continue;
       const auto& c = st.wall_contacts[k];
       boundary::platen& wall = st.walls[c.wall];
-      vec2 f = term.spring;
+      auto f = term.spring;
       if constexpr (M::damper::viscous) {
-        const vec2 n = wall.normal, t = perp(n);
-        const vec2 dv = p.v[c.p] - wall.velocity;
-        f -= term.cn * dv.dot(n) * n;
-        if constexpr (M::tangential) f -= term.cs * (dv.dot(t) - term.lever * p.omega(c.p)) * t;
+        // The contact's frame as wall_range had it: the platen's normal, the lever arm.
+        const typename frames::wall g = frames::wall::with_lever(wall, term.lever);
+        const auto dv = p.v[c.p] - wall.velocity;
+        f -= g.along_normal(term.cn * g.normal_part(dv));
+        if constexpr (M::tangential)
+          f -= g.along_shear(term.cs * g.shear_part(dv, p.omega(c.p)));
       }
       wall.force -= f;
     }

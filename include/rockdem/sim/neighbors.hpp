@@ -53,7 +53,7 @@ template <class M>
 void find_contact_gaps(simulation<M>& sim) {
   auto& st = sim.st;
   auto& f = sim.work.gaps;
-  const vec2* const x = st.particles.x.data();
+  const auto* const x = st.particles.x.data();
   const double* const r = st.particles.r.data();
   f.gap.resize(st.contacts.size());
   f.unit = gap_unit(sim.skin);
@@ -171,8 +171,18 @@ inline bool use_avx2_lanes(const settings& config) {
 }
 #endif
 
-/// @brief The largest |x[i] - x0[i]|^2 over [b, e) (a maximum: exact, in any order). `wide`:
-/// the AVX2 loop may run (the caller has checked the processor: settings::wide_lanes).
+/// @brief The largest |x[i] - x0[i]|^2 over [b, e) (a maximum: exact, in any order), for any
+/// space's vectors; the plane's has the lanes below.
+template <class Vector>
+double max_drift2(const Vector* __restrict x, const Vector* __restrict x0, std::size_t b,
+                  std::size_t e, bool = false) {
+  double d2 = 0;
+  for (std::size_t i = b; i < e; ++i) d2 = std::max(d2, (x[i] - x0[i]).squaredNorm());
+  return d2;
+}
+
+/// @brief The plane's max_drift2, two or four particles a group. `wide`: the AVX2 loop may run
+/// (the caller has checked the processor: settings::wide_lanes).
 inline double max_drift2(const vec2* __restrict x, const vec2* __restrict x0, std::size_t b,
                          std::size_t e, [[maybe_unused]] bool wide = false) {
 #if defined(ROCKDEM_AVX2_COPIES)
@@ -211,8 +221,8 @@ bool needs_rebuild(simulation<M>& sim) {
     const auto drift = sim.work.drift;
     double d2max = drift.d2;
     if (drift.step != st.step || drift.rebuilds != st.rebuilds) {
-      const vec2* x = st.particles.x.data();
-      const vec2* x0 = st.x_at_rebuild.data();
+      const auto* x = st.particles.x.data();
+      const auto* x0 = st.x_at_rebuild.data();
       parallel::thread_pool& pool = sim.work.pool.get(sim.config.threads);
       const bool wide = detail::use_avx2_lanes(sim.config);
       std::array<double, parallel::max_blocks> part{};

@@ -18,6 +18,7 @@
 
 #include "rockdem/bond/kinematics.hpp"
 #include "rockdem/boundary/platen.hpp"
+#include "rockdem/core/space.hpp"
 #include "rockdem/core/types.hpp"
 
 #include <cmath>
@@ -119,6 +120,25 @@ struct contact_pair {
 
   pair_jacobian normal_jacobian() const { return {-n, 0.0, n, 0.0}; }
   pair_jacobian shear_jacobian() const { return {-t, -la, t, -lb}; }
+
+  /// @brief The spring load of a law's force f (its fn and fs, eq 16-17 and 20-21) on a and on
+  /// b: fn g_n + fs g_s, as a force and a torque per particle.
+  template <class F>
+  vec2 force_on_a(const F& f) const {
+    return -f.fn * n - f.fs * t;
+  }
+  template <class F>
+  vec2 force_on_b(const F& f) const {
+    return f.fn * n + f.fs * t;
+  }
+  template <class F>
+  double torque_on_a(const F& f) const {
+    return -la * f.fs;
+  }
+  template <class F>
+  double torque_on_b(const F& f) const {
+    return -lb * f.fs;
+  }
 };
 
 /// @brief A particle of radius r on a platen: the contact point is on the platen's surface, at
@@ -133,6 +153,10 @@ struct wall_pair {
   static wall_pair at(const boundary::platen& wall, const vec2& x, double r) {
     return at(wall, r, r - wall.distance(x));
   }
+  /// @brief The frame of a contact on `wall` whose lever arm is l (its overlap not kept).
+  static wall_pair with_lever(const boundary::platen& wall, double l) {
+    return {wall.normal, perp(wall.normal), 0.0, l};
+  }
   bool touching() const { return delta > 0; }
 
   /// @brief The tangential rate relative to the platen moving at `wall_velocity`.
@@ -143,8 +167,54 @@ struct wall_pair {
   double normal_part(const vec2& v) const { return v.dot(n); }
   double shear_part(const vec2& v, double w) const { return v.dot(t) - l * w; }
 
+  /// @brief The platen's parts of the normal and the shear rates, moving at `wall_velocity`.
+  double wall_normal_part(const vec2& wall_velocity) const { return -wall_velocity.dot(n); }
+  double wall_shear_part(const vec2& wall_velocity) const { return -wall_velocity.dot(t); }
+
   pair_jacobian normal_jacobian() const { return {n, 0.0, vec2(0, 0), 0.0}; }
   pair_jacobian shear_jacobian() const { return {t, -l, vec2(0, 0), 0.0}; }
+
+  /// @brief The spring load of a law's force f on the particle: fn g_n + fs g_s.
+  template <class F>
+  vec2 force(const F& f) const {
+    return f.fn * n + f.fs * t;
+  }
+  template <class F>
+  double torque(const F& f) const {
+    return -l * f.fs;
+  }
+  /// @brief A normal and a shear load of size s on the particle, as forces (a dashpot's, the
+  /// platen's reaction).
+  vec2 along_normal(double s) const { return s * n; }
+  vec2 along_shear(double s) const { return s * t; }
 };
+
+/// @brief The pair frames of a space: what the step's kernels, the energy audit, the stable
+/// step and the Odeint adapter build a pair's kinematics, Jacobians and loads from. Each space
+/// the engine steps supplies them beside its types (core/space.hpp); the plane's are the
+/// structs above.
+template <class Space>
+struct pair_frames;
+
+template <>
+struct pair_frames<space<2>> {
+  using jacobian = pair_jacobian;
+  template <class T>
+  using bond = bond_pair<T>;
+  using contact = contact_pair;
+  using wall = wall_pair;
+  /// @brief A shear rate or a shear force: a number in the plane (along t).
+  using shear = double;
+  /// @brief A bond's Jacobians at unit normal n and centre distance d.
+  static jacobian bond_normal_jacobian(const vec2& n) { return rockdem::bond_normal_jacobian(n); }
+  static jacobian bond_shear_jacobian(const vec2& n, double d) {
+    return rockdem::bond_shear_jacobian(n, d);
+  }
+  static jacobian bond_rotation_jacobian() { return rockdem::bond_rotation_jacobian(); }
+};
+
+/// @brief The pair frames of model M's space.
+template <class M>
+using frames_of = pair_frames<typename M::space>;
 
 }  // namespace rockdem

@@ -93,7 +93,8 @@ struct scratch {
   neighbor::pair_list broken;  ///< bonds broken in this step
   /// What the platen's reaction needs of one wall contact in this step (wall_reactions).
   struct wall_term {
-    vec2 spring = vec2::Zero();        ///< spring force on the particle, N/m
+    using vector = typename M::space::vector;
+    vector spring = zero_of<vector>();  ///< spring force on the particle, N/m
     double cn = 0, cs = 0, lever = 0;  ///< dashpot coefficients, contact lever
     bool touching = false;
   };

@@ -37,13 +37,15 @@ struct time_step_report {
 
 namespace detail {
 
-/// @brief Generalized vectors over (x, y, theta) of every particle.
+/// @brief Generalized vectors over the translations and rotations of every particle (x, y,
+/// theta in the plane), typed from the space.
+template <class Space>
 struct dof_vector {
-  std::vector<vec2> t;
-  std::vector<double> r;
+  std::vector<typename Space::vector> t;
+  std::vector<typename Space::spin> r;
   void assign(std::size_t n) {
-    t.assign(n, vec2::Zero());
-    r.assign(n, 0.0);
+    t.assign(n, zero_of<typename Space::vector>());
+    r.assign(n, zero_of<typename Space::spin>());
   }
 };
 
@@ -55,12 +57,14 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
   const auto& st = sim.st;
   const auto& p = st.particles;
   const auto mij = [&](index_t a, index_t b) { return damping::pair_mass(p.mass(a), p.mass(b)); };
+  using frames = frames_of<M>;
+  using vector = typename M::space::vector;
   if constexpr (M::has_bonds) {
     const auto& law = sim.law.bond;
     for (const auto& bd : st.bonds) {
-      const vec2 dx = p.x[bd.b] - p.x[bd.a];
+      const vector dx = p.x[bd.b] - p.x[bd.a];
       const double d = dx.norm();
-      const vec2 n = dx / d;
+      const vector n = dx / d;
       double kn = law.normal_stiffness(bd.s), ks = law.shear_stiffness(bd.s),
              kt = law.rotational_stiffness(bd.s);
       if (damping) {
@@ -70,10 +74,10 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
           kt = 0;
         }
       }
-      visit(bd.a, bd.b, bond_normal_jacobian(n), kn);
+      visit(bd.a, bd.b, frames::bond_normal_jacobian(n), kn);
       if constexpr (M::rotational) {
-        visit(bd.a, bd.b, bond_shear_jacobian(n, d), ks);
-        visit(bd.a, bd.b, bond_rotation_jacobian(), kt);
+        visit(bd.a, bd.b, frames::bond_shear_jacobian(n, d), ks);
+        visit(bd.a, bd.b, frames::bond_rotation_jacobian(), kt);
       }
     }
   }
@@ -83,11 +87,11 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
     // contact counts at least at a reference overlap of 1e-3 of its mean radius: a loose granular
     // scene would otherwise get the step of its unloaded contacts and blow up once compressed.
     for (const auto& c : st.contacts) {
-      const vec2 dx = p.x[c.b] - p.x[c.a];
+      const vector dx = p.x[c.b] - p.x[c.a];
       const double d = dx.norm();
       const double ref = 0.5e-3 * (p.r[c.a] + p.r[c.b]);
-      const contact_pair g =
-          contact_pair::at(dx, d, p.r[c.a], p.r[c.b], std::max(p.r[c.a] + p.r[c.b] - d, ref));
+      const typename frames::contact g = frames::contact::at(
+          dx, d, p.r[c.a], p.r[c.b], std::max(p.r[c.a] + p.r[c.b] - d, ref));
       double k = law.tangent_stiffness(c.s, g.delta);
       if (damping) k = sim.law.damper.coefficient(mij(c.a, c.b), k);
       visit(c.a, c.b, g.normal_jacobian(), k);
@@ -95,7 +99,7 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
     }
     for (const auto& c : st.wall_contacts) {
       const auto& wall = st.walls[c.wall];
-      const wall_pair g = wall_pair::at(
+      const typename frames::wall g = frames::wall::at(
           wall, p.r[c.p], std::max(p.r[c.p] - wall.distance(p.x[c.p]), 1e-3 * p.r[c.p]));
       double k = law.wall_tangent_stiffness(c.s, g.delta);
       if (damping) k = sim.law.damper.coefficient(2.0 * p.mass(c.p), k);
@@ -107,14 +111,15 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
 
 /// @brief y = M^{-1/2} K M^{-1/2} x (or with C for damping).
 template <class M>
-void apply_normalized(const simulation<M>& sim, bool damping, const dof_vector& x, dof_vector& y,
-                      const std::vector<double>& st, const std::vector<double>& sr) {
+void apply_normalized(const simulation<M>& sim, bool damping, const dof_vector<typename M::space>& x,
+                      dof_vector<typename M::space>& y, const std::vector<double>& st,
+                      const std::vector<double>& sr) {
   y.assign(x.t.size());
-  for_each_term(sim, damping, [&](index_t a, index_t b, const pair_jacobian& g, double k) {
+  for_each_term(sim, damping, [&](index_t a, index_t b, const auto& g, double k) {
     const auto &ga = g.ga, &gb = g.gb;
-    const double gra = g.gra, grb = g.grb;
-    const double s = st[a] * ga.dot(x.t[a]) + sr[a] * gra * x.r[a] + st[b] * gb.dot(x.t[b]) +
-                     sr[b] * grb * x.r[b];
+    const auto &gra = g.gra, &grb = g.grb;
+    const double s = st[a] * ga.dot(x.t[a]) + dot_of(sr[a] * gra, x.r[a]) +
+                     st[b] * gb.dot(x.t[b]) + dot_of(sr[b] * grb, x.r[b]);
     y.t[a] += (k * s * st[a]) * ga;
     y.r[a] += k * s * sr[a] * gra;
     y.t[b] += (k * s * st[b]) * gb;
@@ -131,21 +136,27 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
     st[i] = std::sqrt(p.inv_mass[i]);
     if constexpr (M::rotational) sr[i] = std::sqrt(p.rot.inv_inertia[i]);
   }
-  // Gershgorin: each term adds |k g_i g_j| scaled into the rows it touches.
-  std::vector<double> row(3 * n, 0.0);
-  for_each_term(sim, damping, [&](index_t a, index_t b, const pair_jacobian& g, double k) {
-    const double ea[3] = {st[a] * g.ga.x(), st[a] * g.ga.y(), sr[a] * g.gra};
-    const double eb[3] = {st[b] * g.gb.x(), st[b] * g.gb.y(), sr[b] * g.grb};
+  // Gershgorin: each term adds |k g_i g_j| scaled into the rows it touches. A particle's rows
+  // are its translations, then its rotations (x, y, theta in the plane).
+  using vector = typename M::space::vector;
+  using spin = typename M::space::spin;
+  constexpr int nt = components_of<vector>, nr = components_of<spin>, dofs = nt + nr;
+  std::vector<double> row(dofs * n, 0.0);
+  for_each_term(sim, damping, [&](index_t a, index_t b, const auto& g, double k) {
+    double ea[dofs], eb[dofs];
+    for (int q = 0; q < nt; ++q) ea[q] = st[a] * component(g.ga, q), eb[q] = st[b] * component(g.gb, q);
+    for (int q = 0; q < nr; ++q)
+      ea[nt + q] = sr[a] * component(g.gra, q), eb[nt + q] = sr[b] * component(g.grb, q);
     double sa = 0, sb = 0;
-    for (int q = 0; q < 3; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
-    for (int q = 0; q < 3; ++q) {
-      row[3 * a + q] += k * std::abs(ea[q]) * (sa + sb);
-      row[3 * b + q] += k * std::abs(eb[q]) * (sa + sb);
+    for (int q = 0; q < dofs; ++q) sa += std::abs(ea[q]), sb += std::abs(eb[q]);
+    for (int q = 0; q < dofs; ++q) {
+      row[dofs * a + q] += k * std::abs(ea[q]) * (sa + sb);
+      row[dofs * b + q] += k * std::abs(eb[q]) * (sa + sb);
     }
   });
   gersh = row.empty() ? 0.0 : *std::max_element(row.begin(), row.end());
 
-  dof_vector x, y;
+  dof_vector<typename M::space> x, y;
   x.assign(n);
   std::uint64_t seed = 0x9e3779b97f4a7c15ULL;
   const auto next = [&] {
@@ -153,19 +164,21 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
     return static_cast<double>(seed >> 11) * 0x1.0p-53 - 0.5;
   };
   for (std::size_t i = 0; i < n; ++i) {
-    x.t[i] = vec2(next(), next());
-    x.r[i] = M::rotational ? next() : 0.0;
+    // The last component first: the order the start vector has always been drawn in (so the
+    // estimate, and every time step taken from it, keep their bits).
+    for (int q = nt - 1; q >= 0; --q) component(x.t[i], q) = next();
+    for (int q = 0; q < nr; ++q) component(x.r[i], q) = M::rotational ? next() : 0.0;
   }
   double lambda = 0, residual = 0;
   for (int it = 0; it < iterations; ++it) {
     double xx = 0;
-    for (std::size_t i = 0; i < n; ++i) xx += x.t[i].squaredNorm() + x.r[i] * x.r[i];
+    for (std::size_t i = 0; i < n; ++i) xx += x.t[i].squaredNorm() + dot_of(x.r[i], x.r[i]);
     if (xx == 0) return 0;
     apply_normalized(sim, damping, x, y, st, sr);
     double xy = 0, yy = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      xy += x.t[i].dot(y.t[i]) + x.r[i] * y.r[i];
-      yy += y.t[i].squaredNorm() + y.r[i] * y.r[i];
+      xy += x.t[i].dot(y.t[i]) + dot_of(x.r[i], y.r[i]);
+      yy += y.t[i].squaredNorm() + dot_of(y.r[i], y.r[i]);
     }
     lambda = xy / xx;
     // |A x - lambda x| / |x|: an eigenvalue lies within it of lambda (Krylov-Bogoliubov).
