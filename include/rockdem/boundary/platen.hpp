@@ -9,20 +9,22 @@
 
 namespace rockdem::boundary {
 
-/// @brief A rigid flat platen. Particles live on the side its normal points to. Its Young's
-/// modulus and Poisson's ratio enter the particle-wall Hertz law (eq 18-19); its friction
+/// @brief A rigid flat platen in a space whose vectors are `Vector` (core/space.hpp): a line in
+/// the plane (`platen`), a plane in 3D. Particles live on the side its normal points to. Its
+/// Young's modulus and Poisson's ratio enter the particle-wall Hertz law (eq 18-19); its friction
 /// coefficient is separate from the particles' (Table 2: 0.3 against 0.5).
-struct platen {
-  vec2 point{0, 0};                 ///< a point of the plane, m
-  vec2 normal{0, 1};                ///< unit normal pointing into the specimen
-  vec2 velocity{0, 0};              ///< prescribed velocity, m/s (set by a loading controller)
-  double youngs_modulus = 200.0e9;  ///< E_w, Pa (steel, Table 2)
-  double poissons_ratio = 0.3;      ///< nu_w (Table 2)
-  double friction = 0.3;            ///< mu for particle-wall contacts (Table 2)
-  vec2 force{0, 0};                 ///< total force the platen received in the last step, N/m
+template <class Vector>
+struct basic_platen {
+  Vector point = Vector::Zero();      ///< a point of the platen's surface, m
+  Vector normal = Vector::UnitY();    ///< unit normal pointing into the specimen
+  Vector velocity = Vector::Zero();   ///< prescribed velocity, m/s (set by a loading controller)
+  double youngs_modulus = 200.0e9;    ///< E_w, Pa (steel, Table 2)
+  double poissons_ratio = 0.3;        ///< nu_w (Table 2)
+  double friction = 0.3;              ///< mu for particle-wall contacts (Table 2)
+  Vector force = Vector::Zero();      ///< total force the platen received in the last step, N/m
 
-  /// @brief Signed distance of a point from the plane, positive on the specimen side.
-  double distance(const vec2& x) const { return (x - point).dot(normal); }
+  /// @brief Signed distance of a point from the surface, positive on the specimen side.
+  double distance(const Vector& x) const { return (x - point).dot(normal); }
 
   void validate(const std::string& name) const {
     require_positive(name + ".youngs_modulus", youngs_modulus);
@@ -34,5 +36,8 @@ struct platen {
       throw parameter_error(name + ": point and velocity must be finite");
   }
 };
+
+/// @brief The plane's platen (per unit thickness).
+using platen = basic_platen<vec2>;
 
 }  // namespace rockdem::boundary

@@ -18,7 +18,8 @@
 /// wall-contact records and `double` arrays are written as their raw object bytes (their padding
 /// too, as it is in memory), which is why the model signature includes their sizes. Types that
 /// hold Eigen vectors (positions, platens, cracks) are not trivially copyable and are written
-/// field by field, each vec2 as x then y. Fields absent from a model (no bonds, no contacts, no
+/// field by field, each of the space's vectors as its components in order (x then y in the
+/// plane). Fields absent from a model (no bonds, no contacts, no
 /// rotation, no crack log) take no bytes.
 ///
 /// Not in the file: the laws, the settings, the time step and the skin. They belong to the
@@ -103,7 +104,7 @@ constexpr std::uint64_t model_signature() {
     h = detail::hash_u64(h, flag);
   for (const std::size_t size :
        {sizeof(bond_record<M>), sizeof(contact_record<M>), sizeof(wall_contact_record<M>),
-        sizeof(bond::crack), sizeof(boundary::platen), sizeof(vec2)})
+        sizeof(bond::crack), sizeof(boundary::platen), sizeof(typename M::space::vector)})
     h = detail::hash_u64(h, size);
   return fnv1a_64(M::integrator::name, h);
 }
@@ -117,6 +118,11 @@ struct is_vector<std::vector<T, A>> : std::true_type {};
 
 template <class T>
 struct is_array : std::false_type {};
+/// @brief A space's vector (core/space.hpp): a fixed-size Eigen column of doubles.
+template <class T>
+struct is_space_vector : std::false_type {};
+template <int R, int O, int MR, int MC>
+struct is_space_vector<Eigen::Matrix<double, R, 1, O, MR, MC>> : std::bool_constant<(R > 0)> {};
 template <class T, std::size_t N>
 struct is_array<std::array<T, N>> : std::true_type {};
 
@@ -230,9 +236,10 @@ struct writer {
   void operator()(const T& v, std::string_view) {
     if constexpr (std::is_empty_v<T>) {
       // absent from this model: empty_list, no_crack_log, rotation_fields<false>
-    } else if constexpr (std::same_as<T, vec2>) {
-      const double xy[2] = {v.x(), v.y()};
-      put(xy, sizeof xy);
+    } else if constexpr (is_space_vector<T>::value) {
+      double c[T::SizeAtCompileTime];
+      for (int k = 0; k < T::SizeAtCompileTime; ++k) c[k] = v[k];
+      put(c, sizeof c);
     } else if constexpr (is_vector<T>::value) {
       using E = typename T::value_type;
       const std::uint64_t n = v.size();
@@ -267,8 +274,8 @@ template <class T>
 std::size_t wire_size() {
   if constexpr (raw_bytes<T>) {
     return sizeof(T);
-  } else if constexpr (std::same_as<T, vec2>) {
-    return 2 * sizeof(double);  // T{} would leave the coordinates uninitialised
+  } else if constexpr (is_space_vector<T>::value) {
+    return T::SizeAtCompileTime * sizeof(double);  // T{} would leave the components uninitialised
   } else {
     writer<true> w;
     w(T{}, "");
@@ -299,10 +306,10 @@ struct reader {
   template <class T>
   void operator()(T& v, std::string_view name) {
     if constexpr (std::is_empty_v<T>) {
-    } else if constexpr (std::same_as<T, vec2>) {
-      double xy[2];
-      get(xy, sizeof xy, name);
-      v = vec2(xy[0], xy[1]);
+    } else if constexpr (is_space_vector<T>::value) {
+      double c[T::SizeAtCompileTime];
+      get(c, sizeof c, name);
+      for (int k = 0; k < T::SizeAtCompileTime; ++k) v[k] = c[k];
     } else if constexpr (is_vector<T>::value) {
       using E = typename T::value_type;
       std::uint64_t n = 0;
@@ -389,7 +396,7 @@ void check_consistent(const state<M>& st, const reader& r) {
             " and particle " + std::to_string(st.wall_contacts[k].p) + " of " + std::to_string(n));
   }
   // What the kernels and the writers (VTK, crack maps index by a crack's particles) assume.
-  const auto finite = [](const vec2& u) { return std::isfinite(u.x()) && std::isfinite(u.y()); };
+  const auto finite = [](const auto& u) { return u.allFinite(); };
   for (std::size_t i = 0; i < n; ++i) {
     if (!finite(p.x[i]) || !finite(p.v[i]))
       bad("particle " + std::to_string(i) + " has a non-finite position or velocity");
@@ -582,7 +589,7 @@ struct run_checkpoint {
 };
 
 /// @brief Fields into the payload of a section, encoded as the state payload is: arithmetic
-/// values as their bytes, bool as one byte, vec2 as x then y, a vector or string as its count
+/// values as their bytes, bool as one byte, a space's vector as its components, a vector or string as its count
 /// then its elements, a std::array as its elements, and any other type through the field list
 /// its `describe(ar, value)` gives (an overload found by argument-dependent lookup).
 class section_writer {

@@ -229,15 +229,18 @@ private:
   std::uint64_t rewinds_ = 0;
   std::size_t cracks_ = 0;  ///< crack log size at capture
   // The captured state: x(n), v(n-1/2), w(n-1/2), platen points p(n) and p(n-1).
-  std::vector<vec2> x_, v_;
-  std::vector<double> w_;
-  std::vector<vec2> wall_, wall_before_;
+  using vector = typename M::space::vector;
+  using spin = typename M::space::spin;
+  using frames = frames_of<M>;
+  std::vector<vector> x_, v_;
+  std::vector<spin> w_;
+  std::vector<vector> wall_, wall_before_;
   // Bonds and contacts at capture (their level n-1 histories).
   std::vector<bond_prev> bond_prev_;
   std::vector<pair_prev> contact_prev_;
   std::vector<wall_prev> wall_prev_;
   std::deque<sums> history_;        ///< the sums after each level, for rewinds
-  std::deque<vec2> history_walls_;  ///< the platen points of each level in history_
+  std::deque<vector> history_walls_;  ///< the platen points of each level in history_
   std::vector<energy_balance> points_;
   // Scratch reused every step.
   std::vector<bond_prev> next_bond_;
@@ -245,11 +248,11 @@ private:
   std::vector<wall_prev> next_wall_;
   std::vector<std::uint64_t> broke_;  ///< keys of the bonds broken in the step, sorted
 
-  static double omega_of(const std::vector<double>& w, std::size_t i) {
+  static spin omega_of(const std::vector<spin>& w, std::size_t i) {
     if constexpr (M::rotational)
       return w[i];
     else
-      return 0.0;
+      return zero_of<spin>();
   }
   bool broke_now(std::uint64_t key) const {
     return !broke_.empty() && std::binary_search(broke_.begin(), broke_.end(), key);
@@ -270,7 +273,7 @@ private:
   /// @brief Take the state as the start of the next step. `walls_before` are the platen points
   /// one level earlier: from the history on a rewind; from the step just booked otherwise;
   /// unknown, and irrelevant (the first level's work does not depend on them), at the start.
-  void capture(const simulation<M>& sim, const std::vector<vec2>* walls_before) {
+  void capture(const simulation<M>& sim, const std::vector<vector>* walls_before) {
     const auto& st = sim.st;
     const auto& p = st.particles;
     const bool continuing = !walls_before && started_;
@@ -319,7 +322,7 @@ private:
         if (broke_now(key)) continue;
         contact::force f;
         if constexpr (M::tangential) {
-          const vec2 xa = p.x[c.a] - sim.dt * p.v[c.a], xb = p.x[c.b] - sim.dt * p.v[c.b];
+          const vector xa = p.x[c.a] - sim.dt * p.v[c.a], xb = p.x[c.b] - sim.dt * p.v[c.b];
           const double delta = p.r[c.a] + p.r[c.b] - (xb - xa).norm();
           if (delta > 0) {
             auto s = c.s;
@@ -331,7 +334,7 @@ private:
       for (const auto& c : st.wall_contacts) {
         contact::force f;
         if constexpr (M::tangential) {
-          boundary::platen w = st.walls[c.wall];
+          auto w = st.walls[c.wall];
           w.point = wall_before_[c.wall];
           const double delta = p.r[c.p] - w.distance(p.x[c.p] - sim.dt * p.v[c.p]);
           if (delta > 0) {
@@ -372,7 +375,7 @@ private:
                             ": only the last max_rewind = " + std::to_string(max_rewind_) +
                             " levels are kept; raise max_rewind");
     sum_ = history_.back();
-    const std::vector<vec2> before(history_walls_.end() - static_cast<std::ptrdiff_t>(nw),
+    const std::vector<vector> before(history_walls_.end() - static_cast<std::ptrdiff_t>(nw),
                                    history_walls_.end());
     capture(sim, &before);
   }
@@ -416,9 +419,9 @@ private:
     const std::uint64_t level = captured_;
     const bool first = !started_;
     const bool record = first || level % every_ == 0;
-    const std::vector<vec2>& x = x_;  // x(n)
-    const std::vector<vec2>& u = v_;  // v(n-1/2)
-    const std::vector<vec2>& u1 = p.v;
+    const std::vector<vector>& x = x_;  // x(n)
+    const std::vector<vector>& u = v_;  // v(n-1/2)
+    const std::vector<vector>& u1 = p.v;
     const auto w0 = [&](std::size_t i) { return omega_of(w_, i); };
     const auto w1 = [&](std::size_t i) { return p.omega(i); };
     if constexpr (M::log_type::enabled) collect_broken(sim, cracks_);
@@ -436,11 +439,8 @@ private:
         if constexpr (M::damper::viscous) {
           const index_t a = bd.a, b = bd.b;
           // One geometry at x(n), the rates at the old and the new velocities.
-          const double dx = x[b].x() - x[a].x(), dy = x[b].y() - x[a].y();
-          const double d = std::sqrt(dx * dx + dy * dy);
-          bond_pair<double> k0, k1;
-          bond_pair_at(dx, dy, d, u[a].x(), u[a].y(), u[b].x(), u[b].y(), w0(a), w0(b), k0);
-          bond_pair_at(dx, dy, d, u1[a].x(), u1[a].y(), u1[b].x(), u1[b].y(), w1(a), w1(b), k1);
+          const auto k0 = frames::bond_frame(x[a], x[b], u[a], u[b], w0(a), w0(b));
+          const auto k1 = frames::bond_frame(x[a], x[b], u1[a], u1[b], w1(a), w1(b));
           dashpot(bd.c.cn, dt, -k0.na, -k1.na, k0.nb, k1.nb, damp_c, damp_h);
           if constexpr (M::rotational)
             dashpot(bd.c.cs, dt, k0.sa, k1.sa, k0.sb, k1.sb, damp_c, damp_h);
@@ -454,8 +454,8 @@ private:
           if (!broke_now(bp.key)) continue;
           const auto a = static_cast<index_t>(bp.key >> 32), b = static_cast<index_t>(bp.key);
           bond_state s = bp.s;
-          const bond_pair<double> k = bond_pair_at(x[a], x[b], u[a], u[b], w0(a), w0(b));
-          const bond::kinematics kin = kinematics_of(k);
+          const auto k = frames::bond_frame(x[a], x[b], u[a], u[b], w0(a), w0(b));
+          const bond::kinematics kin = frames::bond_kinematics(k);
           const bond::force fr = law.update(s, kin, level == 0 ? 0.0 : dt);
           const double held = law.strain_energy(s, k.d);
           crack_held += held;
@@ -483,7 +483,7 @@ private:
         law.reset(rest);
         const auto& s0 = known ? contact_prev_[q].s : rest;
         const contact::force f0 = known ? contact_prev_[q].f : contact::force{};
-        const vec2 dx = x[b] - x[a];
+        const vector dx = x[b] - x[a];
         const double d2 = dx.squaredNorm();
         const double reach = p.r[a] + p.r[b];
         if (d2 >= reach * reach) {
@@ -493,7 +493,7 @@ private:
           continue;
         }
         const double d = std::sqrt(d2);
-        const contact_pair g = contact_pair::at(dx, d, p.r[a], p.r[b], reach - d);
+        const typename frames::contact g = frames::contact::at(dx, d, p.r[a], p.r[b], reach - d);
         const double delta = g.delta;
         auto s = c.s;
         const contact::force f = law.update(s, delta, 0.0, 0.0);  // kn, ks at x(n)
@@ -532,9 +532,9 @@ private:
         law.reset_wall(rest);
         const auto& s0 = known ? wall_prev_[q].s : rest;
         const contact::force f0 = known ? wall_prev_[q].f : contact::force{};
-        boundary::platen wall = st.walls[c.wall];  // velocity: the one of this step
+        auto wall = st.walls[c.wall];  // velocity: the one of this step
         wall.point = wall_[c.wall];                // p(n)
-        const wall_pair g = wall_pair::at(wall, x[i], p.r[i]);
+        const typename frames::wall g = frames::wall::at(wall, x[i], p.r[i]);
         const double delta = g.delta;
         if (!g.touching()) {
           if constexpr (accounted)
@@ -542,13 +542,13 @@ private:
           next_wall_.push_back({key, rest, {}});
           continue;
         }
-        const vec2 &n = g.n, &t = g.t;
+        const vector &n = g.n, &t = g.t;
         auto s = c.s;
         const contact::force f = law.update_wall(s, wall, delta, 0.0, 0.0);
         if (record) strain_contacts += law.wall_strain_energy(c.s, delta);
         // The platen's displacements over the centred step and the last half step.
-        const vec2 pc = 0.5 * (st.walls[c.wall].point - wall_before_[c.wall]);
-        const vec2 ph = 0.5 * (wall_[c.wall] - wall_before_[c.wall]);
+        const vector pc = 0.5 * (st.walls[c.wall].point - wall_before_[c.wall]);
+        const vector ph = 0.5 * (wall_[c.wall] - wall_before_[c.wall]);
         if (!known)
           formation += law.wall_strain_energy(rest, delta) + f.fn * n.dot(0.5 * dt * u[i] - ph);
         double fs1 = 0;
@@ -560,7 +560,7 @@ private:
           stiffness += e.created;
         }
         next_wall_.push_back({key, c.s, f});
-        vec2 felt = f.fn * n + fs1 * t;  // the springs on the particle
+        vector felt = f.fn * n + fs1 * t;  // the springs on the particle
         if constexpr (M::damper::viscous) {
           const auto& dmp = sim.law.damper;
           const double m2 = damping::pair_mass(p.mass(i), INFINITY);  // eq 8 on a platen: 2 m
@@ -582,7 +582,7 @@ private:
     // --- platens: their reactions over their motion ------------------------------------------
     double plat_c = 0, plat_h = 0;
     for (std::size_t k = 0; k < st.walls.size(); ++k) {
-      const vec2 F = -st.walls[k].force;  // on the specimen
+      const vector F = -st.walls[k].force;  // on the specimen
       plat_c += F.dot(0.5 * (st.walls[k].point - wall_before_[k]));
       plat_h += F.dot(0.5 * (wall_[k] - wall_before_[k]));
     }

@@ -211,6 +211,13 @@ struct pair_frames<space<2>> {
     return rockdem::bond_shear_jacobian(n, d);
   }
   static jacobian bond_rotation_jacobian() { return rockdem::bond_rotation_jacobian(); }
+  /// @brief A bond's frame from its particles' positions, velocities and spins, and the
+  /// kinematics a bond law reads from it.
+  static bond<double> bond_frame(const vec2& xa, const vec2& xb, const vec2& va, const vec2& vb,
+                                 double wa, double wb) {
+    return bond_pair_at(xa, xb, va, vb, wa, wb);
+  }
+  static bond::kinematics bond_kinematics(const bond<double>& k) { return kinematics_of(k); }
 };
 
 /// @brief The pair frames of model M's space.

@@ -73,7 +73,7 @@ struct state {
   [[no_unique_address]] std::conditional_t<M::has_contacts, std::vector<wall_contact_record<M>>,
                                            empty_list>
       wall_contacts;
-  std::vector<boundary::platen> walls;
+  std::vector<boundary::basic_platen<typename M::space::vector>> walls;
   [[no_unique_address]] typename M::log_type log;
   std::vector<typename M::space::vector> x_at_rebuild;     ///< positions at the last rebuild
   std::vector<typename M::space::vector> wall_at_rebuild;  ///< platen points at the last rebuild
