@@ -4,7 +4,9 @@
 // ones, which allow a 9x longer step); the same two with the PFC parallel bond; the bond kernel and
 // contact detection. Each at 1 and 2 threads (real time). items_per_second = particle-steps per
 // second. PaperSpecimenThreadScaling times 1 against 2 threads in alternating bursts,
-// ParallelBondAgainstPaperBond the parallel bond against the paper's.
+// ParallelBondAgainstPaperBond the parallel bond against the paper's;
+// PaperSpecimenFullStepJacobianBonds the full step with the bond pass of any space (the
+// Jacobian-form kernel) instead of the plane's fused one.
 
 #include <rockdem/lab/ucs.hpp>
 #include <rockdem/rockdem.hpp>
@@ -78,6 +80,21 @@ void PaperSpecimenFullStep(benchmark::State& state) {
   counters(state, t.sim);
 }
 BENCHMARK(PaperSpecimenFullStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The same with the bond pass on the Jacobian-form kernel that any space runs from its pair
+// frames (settings::fused_bond_kernel = false): what a space without a fused kernel of its own
+// pays, against PaperSpecimenFullStep.
+void PaperSpecimenFullStepJacobianBonds(benchmark::State& state) {
+  auto t = paper_test<paper_model>(threads_of(state));
+  t.sim.config.fused_bond_kernel = false;
+  for (auto _ : state) step(t.sim);
+  counters(state, t.sim);
+}
+BENCHMARK(PaperSpecimenFullStepJacobianBonds)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 // The same after failure (see failed_specimen).
 void PaperSpecimenFullStepFailed(benchmark::State& state) {

@@ -542,7 +542,6 @@ private:
           next_wall_.push_back({key, rest, {}});
           continue;
         }
-        const vector &n = g.n, &t = g.t;
         auto s = c.s;
         const contact::force f = law.update_wall(s, wall, delta, 0.0, 0.0);
         if (record) strain_contacts += law.wall_strain_energy(c.s, delta);
@@ -550,7 +549,8 @@ private:
         const vector pc = 0.5 * (st.walls[c.wall].point - wall_before_[c.wall]);
         const vector ph = 0.5 * (wall_[c.wall] - wall_before_[c.wall]);
         if (!known)
-          formation += law.wall_strain_energy(rest, delta) + f.fn * n.dot(0.5 * dt * u[i] - ph);
+          formation +=
+              law.wall_strain_energy(rest, delta) + f.fn * g.normal_part(0.5 * dt * u[i] - ph);
         double fs1 = 0;
         if constexpr (accounted) {
           fs1 = law.wall_tangential_force(c.s);
@@ -560,19 +560,18 @@ private:
           stiffness += e.created;
         }
         next_wall_.push_back({key, c.s, f});
-        vector felt = f.fn * n + fs1 * t;  // the springs on the particle
+        vector felt = g.along_normal(f.fn) + g.along_shear(fs1);  // the springs on the particle
         if constexpr (M::damper::viscous) {
           const auto& dmp = sim.law.damper;
           const double m2 = damping::pair_mass(p.mass(i), INFINITY);  // eq 8 on a platen: 2 m
-          felt +=
-              wall_dashpot(dmp.coefficient(m2, f.kn), dt, g.normal_part(u[i]), g.normal_part(u1[i]),
-                           wall.velocity.dot(n), pc.dot(n), ph.dot(n), damp_c, damp_h) *
-              n;
+          felt += g.along_normal(wall_dashpot(
+              dmp.coefficient(m2, f.kn), dt, g.normal_part(u[i]), g.normal_part(u1[i]),
+              g.normal_part(wall.velocity), g.normal_part(pc), g.normal_part(ph), damp_c, damp_h));
           if constexpr (M::tangential)
-            felt += wall_dashpot(dmp.coefficient(m2, f.ks), dt, g.shear_part(u[i], w0(i)),
-                                 g.shear_part(u1[i], w1(i)), wall.velocity.dot(t), pc.dot(t),
-                                 ph.dot(t), damp_c, damp_h) *
-                    t;
+            felt += g.along_shear(wall_dashpot(
+                dmp.coefficient(m2, f.ks), dt, g.shear_part(u[i], w0(i)), g.shear_part(u1[i], w1(i)),
+                g.tangential_part(wall.velocity), g.tangential_part(pc), g.tangential_part(ph),
+                damp_c, damp_h));
         }
         felt_c += felt.dot(pc);
         felt_h += felt.dot(ph);

@@ -14,7 +14,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace rockdem {
@@ -26,15 +28,19 @@ namespace detail {
 /// velocities, and with implicit damping its own blocks c g g^T (the integrator takes each
 /// particle's own part at the new velocity, integrate/leapfrog.hpp).
 template <class M, class Jacobian>
+inline void add_dashpot_blocks(scratch<M>& w, index_t a, index_t b, const Jacobian& g, double c) {
+  if constexpr (M::implicit_damping) {
+    w.load.add_block(a, c, g.ga, g.gra);
+    w.load.add_block(b, c, g.gb, g.grb);
+  }
+}
+template <class M, class Jacobian>
 inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const Jacobian& g, double c,
                         double wa, double wb) {
   auto& l = w.load;
   l.add(a, -c * (wa + wb), g.ga, g.gra);
   l.add(b, -c * (wa + wb), g.gb, g.grb);
-  if constexpr (M::implicit_damping) {
-    l.add_block(a, c, g.ga, g.gra);
-    l.add_block(b, c, g.gb, g.grb);
-  }
+  add_dashpot_blocks<M>(w, a, b, g, c);
 }
 
 /// @brief A one-sided dashpot between particle p and a platen along Jacobian g (its particle
@@ -172,6 +178,83 @@ namespace rockdem {
 
 namespace detail {
 
+/// @brief The part g . (u, w) of a particle's velocity u and spin w along one side (gt, gr) of a
+/// Jacobian.
+template <class Vector, class Spin>
+double jacobian_part(const Vector& gt, const Spin& gr, const Vector& u, const Spin& w) {
+  return gt.dot(u) + dot_of(gr, w);
+}
+
+/// @brief The bond kernel of any space, from its pair frames alone (sim/pair_kinematics.hpp):
+/// the frame and the kinematics a law reads (frames::bond_frame, bond_kinematics), the law's
+/// update and its breakage test, the spring loads fn g_n + fs g_s + m g_theta and the dashpots
+/// along g_n and g_s (eq 6-8), on bonds [first, last), as bond_range does them; a bond whose b is
+/// outside [lo, limit) is deferred. It is the contact pass's form: each term s g along its
+/// Jacobian, a dashpot's s = -c (g . u) and its blocks c g g^T (add_dashpot), summed per particle
+/// before they are added to its load. A space without a fused kernel runs it, and the plane runs it
+/// where settings::fused_bond_kernel is false (tests/sim/space_kernels.cpp holds it against the
+/// plane's fused kernel).
+template <class M>
+void bond_range_jacobian(simulation<M>& sim, std::size_t first, std::size_t last,
+                         std::size_t limit, std::vector<bond::crack>& cracks,
+                         std::vector<std::size_t>& deferred) {
+  using frames = frames_of<M>;
+  auto& st = sim.st;
+  auto& p = st.particles;
+  auto& w = sim.work;
+  auto& l = w.load;
+  const auto& law = sim.law.bond;
+  const double dt = st.step == 0 ? 0.0 : sim.dt;  // as in bond_range
+  for (std::size_t q = first; q < last; ++q) {
+    auto& bd = st.bonds[q];
+    const index_t a = bd.a, b = bd.b;
+    if (b >= limit) {
+      deferred.push_back(q);
+      continue;
+    }
+    const auto wa = p.omega(a), wb = p.omega(b);
+    const auto k = frames::bond_frame(p.x[a], p.x[b], p.v[a], p.v[b], wa, wb);
+    const bond::kinematics kin = frames::bond_kinematics(k);
+    const bond::force fr = law.update(bd.s, kin, dt);
+    if (std::optional<bond::crack> c = law.check_failure(std::as_const(bd.s), fr)) [[unlikely]] {
+      c->time = st.time;
+      c->step = st.step;
+      c->position = p.x[a] + (0.5 * kin.distance) * kin.n;
+      c->a = a;
+      c->b = b;
+      cracks.push_back(*c);
+      bd.b = bd.a;  // mark, as bond_range does
+      continue;
+    }
+    const auto gn = frames::bond_normal_jacobian(kin.n);
+    const auto gs = frames::bond_shear_jacobian(kin.n, kin.distance);
+    const auto gr = frames::bond_rotation_jacobian();
+    // The bond's load on a and on b: the sum of s g over its terms.
+    auto fa = zero_of<decltype(gn.ga)>(), fb = fa;
+    auto ta = zero_of<decltype(gn.gra)>(), tb = ta;
+    const auto term = [&](const auto& g, double s) {
+      fa += s * g.ga;
+      ta += s * g.gra;
+      fb += s * g.gb;
+      tb += s * g.grb;
+    };
+    term(gn, fr.fn);
+    term(gs, fr.fs);
+    term(gr, fr.m);
+    if constexpr (M::damper::viscous) {
+      const auto dashpot = [&](const auto& g, double c) {
+        term(g, -c * (jacobian_part(g.ga, g.gra, p.v[a], wa) +
+                      jacobian_part(g.gb, g.grb, p.v[b], wb)));
+        add_dashpot_blocks<M>(w, a, b, g, c);
+      };
+      dashpot(gn, bd.c.cn);
+      dashpot(gs, bd.c.cs);
+    }
+    l.add(a, 1.0, fa, ta);
+    l.add(b, 1.0, fb, tb);
+  }
+}
+
 /// @brief The bond kernel on bonds [first, last): eq 1-3 for every intact bond, breakage
 /// (section 2.2) in the step where the strength is reached, the bond's loads and dashpots
 /// (eq 6-8), by bond_loop. A bond whose a is outside [lo, hi) or whose b is outside [lo, limit)
@@ -182,6 +265,15 @@ void bond_range(simulation<M>& sim, std::size_t first, std::size_t last, std::si
                 std::size_t hi, std::size_t limit, std::vector<bond::crack>& cracks,
                 std::vector<std::size_t>& deferred) {
   if constexpr (M::has_bonds) {
+    if constexpr (std::is_same_v<typename M::space, space<2>>) {
+      if (!sim.config.fused_bond_kernel) {
+        bond_range_jacobian(sim, first, last, limit, cracks, deferred);
+        return;
+      }
+    } else {
+      bond_range_jacobian(sim, first, last, limit, cracks, deferred);
+      return;
+    }
     auto& st = sim.st;
     auto& p = st.particles;
     auto& w = sim.work;

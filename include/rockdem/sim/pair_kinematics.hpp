@@ -166,6 +166,8 @@ struct wall_pair {
   /// @brief The particle's parts of the normal and the shear rates.
   double normal_part(const vec2& v) const { return v.dot(n); }
   double shear_part(const vec2& v, double w) const { return v.dot(t) - l * w; }
+  /// @brief A displacement's or a velocity's component along the tangent (no spin).
+  double tangential_part(const vec2& v) const { return v.dot(t); }
 
   /// @brief The platen's parts of the normal and the shear rates, moving at `wall_velocity`.
   double wall_normal_part(const vec2& wall_velocity) const { return -wall_velocity.dot(n); }

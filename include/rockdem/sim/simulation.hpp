@@ -205,6 +205,12 @@ struct settings {
   /// sim/bond_loop.inl, integrate/leapfrog_group.inl); false: the build's own 2 lanes. The same
   /// results either way (no fused multiply-adds); a switch for comparing the two.
   bool wide_lanes = true;
+  /// Run the bond pass on the space's fused kernel where it has one (the plane's: sim/bond_loop.inl,
+  /// with its SIMD groups); false: the Jacobian-form kernel written for any space from its pair
+  /// frames alone (sim/kernels.hpp, detail::bond_range_jacobian), which a space without a fused
+  /// kernel runs. The same physics to rounding, not the same bits (the fused kernel sums the
+  /// terms in another order): a switch for checking the one against the other.
+  bool fused_bond_kernel = true;
 
   void validate() const {
     require_positive("density", density);
