@@ -12,7 +12,6 @@
 // - with 2 and 3 threads it gives its own one-thread run bit for bit (the chunk plan's deferred
 //   bonds and merged cracks go through it as through the fused kernel).
 #include <rockdem/bond/parallel_bond.hpp>
-#include <rockdem/specimen/constructive_packing.hpp>
 
 #include "../support/scenes.hpp"
 #include <doctest/doctest.h>
@@ -27,17 +26,10 @@ using namespace rockdem_test;
 
 template <class Model>
 rockdem::simulation<Model> compressed_rectangle(bool fused, unsigned threads = 1) {
-  const double w = 0.025, h = 0.05;
-  auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
-                                    rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
-  const rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
-  rockdem::laws<Model> law;
-  law.bond.tensile_strength = 2e6;
-  law.bond.shear_strength = 8e6;
   rockdem::settings cfg;
   cfg.threads = threads;
   cfg.fused_bond_kernel = fused;
-  return rockdem::make_simulation<Model>(in, compression_platens(in, 2.0), law, cfg);
+  return breaking_rectangle<Model>(cfg);
 }
 
 double mean_radius(const std::vector<double>& r) {
@@ -68,9 +60,9 @@ void compare_compressions() {
       worst = std::max(worst, (fused.st.particles.x[i] - jac.st.particles.x[i]).norm() / r);
     REQUIRE(crack_list(fused) == crack_list(jac));
     for (std::size_t k = 0; k < fused.st.log.cracks.size(); ++k)
-      worst_crack = std::max(
-          worst_crack,
-          (fused.st.log.cracks[k].position - jac.st.log.cracks[k].position).norm() / r);
+      worst_crack =
+          std::max(worst_crack,
+                   (fused.st.log.cracks[k].position - jac.st.log.cracks[k].position).norm() / r);
   }
   MESSAGE("after 900 steps: " << fused.st.broken << " bonds broken (fused), " << jac.st.broken
                               << " (Jacobian form); largest position difference " << worst

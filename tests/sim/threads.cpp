@@ -34,19 +34,10 @@ static_assert(!rockdem::bond::LaneBondLaw<Scalar::bond_law, engine_lanes>);
 template <class Model = M>
 rockdem::simulation<Model> compressed_specimen(unsigned threads, bool rows = false,
                                                bool wide_lanes = true) {
-  const double w = 0.025, h = 0.05;
-  auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{w, h},
-                                    rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
-  if (rows) rockdem::specimen::sort_by_rows(pk);
-  const rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
-  rockdem::laws<Model> law;
-  law.bond.tensile_strength = 2e6;
-  law.bond.shear_strength = 8e6;
   rockdem::settings cfg;
   cfg.threads = threads;
   cfg.wide_lanes = wide_lanes;
-  // The top platen fast: cracks within a few hundred steps.
-  return rockdem::make_simulation<Model>(in, compression_platens(in, 2.0), law, cfg);
+  return breaking_rectangle<Model>(cfg, rows);
 }
 
 // The same bonds, in the same order, with the same spring history (fs, m).

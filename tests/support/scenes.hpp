@@ -8,6 +8,7 @@
 /// here calls into the library to produce a reference.
 
 #include <rockdem/rockdem.hpp>
+#include <rockdem/specimen/constructive_packing.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -133,6 +134,22 @@ inline std::vector<rockdem::boundary::platen> compression_platens(const rockdem:
   top.normal = vec2(0.0, -1.0);
   top.velocity = vec2(0.0, -speed);
   return {bottom, top};
+}
+
+/// @brief A bonded 25 x 50 mm rectangle (radii 0.25-0.5 mm, packing seed 3: about 2,000 disks)
+/// with its bonds weakened to 2 MPa in tension and 8 MPa in shear, between compression platens
+/// whose top one moves down at 2 m/s: bonds break and contacts form within a few hundred steps.
+/// `rows`: numbered by rows (specimen::sort_by_rows).
+template <class Model>
+rockdem::simulation<Model> breaking_rectangle(const rockdem::settings& cfg, bool rows = false) {
+  auto pk = rockdem::specimen::pack(rockdem::specimen::rectangle{0.025, 0.05},
+                                    rockdem::specimen::packing_params{0.25e-3, 0.5e-3, 3});
+  if (rows) rockdem::specimen::sort_by_rows(pk);
+  const rockdem::specimen_input in{pk.x, pk.y, pk.r, pk.bonds};
+  rockdem::laws<Model> law;
+  law.bond.tensile_strength = 2e6;
+  law.bond.shear_strength = 8e6;
+  return rockdem::make_simulation<Model>(in, compression_platens(in, 2.0), law, cfg);
 }
 
 /// @brief Give every particle a random velocity (components uniform in [-v, v)) and, when the

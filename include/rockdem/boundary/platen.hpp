@@ -15,13 +15,13 @@ namespace rockdem::boundary {
 /// coefficient is separate from the particles' (Table 2: 0.3 against 0.5).
 template <class Vector>
 struct basic_platen {
-  Vector point = Vector::Zero();      ///< a point of the platen's surface, m
-  Vector normal = Vector::UnitY();    ///< unit normal pointing into the specimen
-  Vector velocity = Vector::Zero();   ///< prescribed velocity, m/s (set by a loading controller)
-  double youngs_modulus = 200.0e9;    ///< E_w, Pa (steel, Table 2)
-  double poissons_ratio = 0.3;        ///< nu_w (Table 2)
-  double friction = 0.3;              ///< mu for particle-wall contacts (Table 2)
-  Vector force = Vector::Zero();      ///< total force the platen received in the last step, N/m
+  Vector point = Vector::Zero();     ///< a point of the platen's surface, m
+  Vector normal = Vector::UnitY();   ///< unit normal pointing into the specimen
+  Vector velocity = Vector::Zero();  ///< prescribed velocity, m/s (set by a loading controller)
+  double youngs_modulus = 200.0e9;   ///< E_w, Pa (steel, Table 2)
+  double poissons_ratio = 0.3;       ///< nu_w (Table 2)
+  double friction = 0.3;             ///< mu for particle-wall contacts (Table 2)
+  Vector force = Vector::Zero();     ///< total force the platen received in the last step, N/m
 
   /// @brief Signed distance of a point from the surface, positive on the specimen side.
   double distance(const Vector& x) const { return (x - point).dot(normal); }

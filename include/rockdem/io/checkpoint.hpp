@@ -589,9 +589,9 @@ struct run_checkpoint {
 };
 
 /// @brief Fields into the payload of a section, encoded as the state payload is: arithmetic
-/// values as their bytes, bool as one byte, a space's vector as its components, a vector or string as its count
-/// then its elements, a std::array as its elements, and any other type through the field list
-/// its `describe(ar, value)` gives (an overload found by argument-dependent lookup).
+/// values as their bytes, bool as one byte, a space's vector as its components, a vector or string
+/// as its count then its elements, a std::array as its elements, and any other type through the
+/// field list its `describe(ar, value)` gives (an overload found by argument-dependent lookup).
 class section_writer {
 public:
   template <class T>

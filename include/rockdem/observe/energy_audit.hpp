@@ -239,7 +239,7 @@ private:
   std::vector<bond_prev> bond_prev_;
   std::vector<pair_prev> contact_prev_;
   std::vector<wall_prev> wall_prev_;
-  std::deque<sums> history_;        ///< the sums after each level, for rewinds
+  std::deque<sums> history_;          ///< the sums after each level, for rewinds
   std::deque<vector> history_walls_;  ///< the platen points of each level in history_
   std::vector<energy_balance> points_;
   // Scratch reused every step.
@@ -376,7 +376,7 @@ private:
                             " levels are kept; raise max_rewind");
     sum_ = history_.back();
     const std::vector<vector> before(history_walls_.end() - static_cast<std::ptrdiff_t>(nw),
-                                   history_walls_.end());
+                                     history_walls_.end());
     capture(sim, &before);
   }
 
@@ -533,7 +533,7 @@ private:
         const auto& s0 = known ? wall_prev_[q].s : rest;
         const contact::force f0 = known ? wall_prev_[q].f : contact::force{};
         auto wall = st.walls[c.wall];  // velocity: the one of this step
-        wall.point = wall_[c.wall];                // p(n)
+        wall.point = wall_[c.wall];    // p(n)
         const typename frames::wall g = frames::wall::at(wall, x[i], p.r[i]);
         const double delta = g.delta;
         if (!g.touching()) {
@@ -568,10 +568,10 @@ private:
               dmp.coefficient(m2, f.kn), dt, g.normal_part(u[i]), g.normal_part(u1[i]),
               g.normal_part(wall.velocity), g.normal_part(pc), g.normal_part(ph), damp_c, damp_h));
           if constexpr (M::tangential)
-            felt += g.along_shear(wall_dashpot(
-                dmp.coefficient(m2, f.ks), dt, g.shear_part(u[i], w0(i)), g.shear_part(u1[i], w1(i)),
-                g.tangential_part(wall.velocity), g.tangential_part(pc), g.tangential_part(ph),
-                damp_c, damp_h));
+            felt += g.along_shear(
+                wall_dashpot(dmp.coefficient(m2, f.ks), dt, g.shear_part(u[i], w0(i)),
+                             g.shear_part(u1[i], w1(i)), g.tangential_part(wall.velocity),
+                             g.tangential_part(pc), g.tangential_part(ph), damp_c, damp_h));
         }
         felt_c += felt.dot(pc);
         felt_h += felt.dot(ph);

@@ -35,8 +35,8 @@ inline void add_dashpot_blocks(scratch<M>& w, index_t a, index_t b, const Jacobi
   }
 }
 template <class M, class Jacobian>
-inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const Jacobian& g, double c,
-                        double wa, double wb) {
+inline void add_dashpot(scratch<M>& w, index_t a, index_t b, const Jacobian& g, double c, double wa,
+                        double wb) {
   auto& l = w.load;
   l.add(a, -c * (wa + wb), g.ga, g.gra);
   l.add(b, -c * (wa + wb), g.gb, g.grb);
@@ -195,9 +195,8 @@ double jacobian_part(const Vector& gt, const Spin& gr, const Vector& u, const Sp
 /// where settings::fused_bond_kernel is false (tests/sim/space_kernels.cpp holds it against the
 /// plane's fused kernel).
 template <class M>
-void bond_range_jacobian(simulation<M>& sim, std::size_t first, std::size_t last,
-                         std::size_t limit, std::vector<bond::crack>& cracks,
-                         std::vector<std::size_t>& deferred) {
+void bond_range_jacobian(simulation<M>& sim, std::size_t first, std::size_t last, std::size_t limit,
+                         std::vector<bond::crack>& cracks, std::vector<std::size_t>& deferred) {
   using frames = frames_of<M>;
   auto& st = sim.st;
   auto& p = st.particles;
@@ -493,8 +492,7 @@ void wall_reactions(simulation<M>& sim) {
         const typename frames::wall g = frames::wall::with_lever(wall, term.lever);
         const auto dv = p.v[c.p] - wall.velocity;
         f -= g.along_normal(term.cn * g.normal_part(dv));
-        if constexpr (M::tangential)
-          f -= g.along_shear(term.cs * g.shear_part(dv, p.omega(c.p)));
+        if constexpr (M::tangential) f -= g.along_shear(term.cs * g.shear_part(dv, p.omega(c.p)));
       }
       wall.force -= f;
     }

@@ -202,7 +202,7 @@ template <>
 struct pair_frames<space<2>> {
   using jacobian = pair_jacobian;
   template <class T>
-  using bond = bond_pair<T>;
+  using bond_type = bond_pair<T>;
   using contact = contact_pair;
   using wall = wall_pair;
   /// @brief A shear rate or a shear force: a number in the plane (along t).
@@ -215,11 +215,13 @@ struct pair_frames<space<2>> {
   static jacobian bond_rotation_jacobian() { return rockdem::bond_rotation_jacobian(); }
   /// @brief A bond's frame from its particles' positions, velocities and spins, and the
   /// kinematics a bond law reads from it.
-  static bond<double> bond_frame(const vec2& xa, const vec2& xb, const vec2& va, const vec2& vb,
-                                 double wa, double wb) {
+  static bond_type<double> bond_frame(const vec2& xa, const vec2& xb, const vec2& va,
+                                      const vec2& vb, double wa, double wb) {
     return bond_pair_at(xa, xb, va, vb, wa, wb);
   }
-  static bond::kinematics bond_kinematics(const bond<double>& k) { return kinematics_of(k); }
+  static rockdem::bond::kinematics bond_kinematics(const bond_type<double>& k) {
+    return kinematics_of(k);
+  }
 };
 
 /// @brief The pair frames of model M's space.

@@ -95,7 +95,7 @@ struct scratch {
   struct wall_term {
     using vector = typename M::space::vector;
     vector spring = zero_of<vector>();  ///< spring force on the particle, N/m
-    double cn = 0, cs = 0, lever = 0;  ///< dashpot coefficients, contact lever
+    double cn = 0, cs = 0, lever = 0;   ///< dashpot coefficients, contact lever
     bool touching = false;
   };
   std::vector<wall_term> wall;       ///< one per wall contact, in the wall-contact list's order
@@ -205,11 +205,11 @@ struct settings {
   /// sim/bond_loop.inl, integrate/leapfrog_group.inl); false: the build's own 2 lanes. The same
   /// results either way (no fused multiply-adds); a switch for comparing the two.
   bool wide_lanes = true;
-  /// Run the bond pass on the space's fused kernel where it has one (the plane's: sim/bond_loop.inl,
-  /// with its SIMD groups); false: the Jacobian-form kernel written for any space from its pair
-  /// frames alone (sim/kernels.hpp, detail::bond_range_jacobian), which a space without a fused
-  /// kernel runs. The same physics to rounding, not the same bits (the fused kernel sums the
-  /// terms in another order): a switch for checking the one against the other.
+  /// Run the bond pass on the space's fused kernel where it has one (the plane's:
+  /// sim/bond_loop.inl, with its SIMD groups); false: the Jacobian-form kernel written for any
+  /// space from its pair frames alone (sim/kernels.hpp, detail::bond_range_jacobian), which a space
+  /// without a fused kernel runs. The same physics to rounding, not the same bits (the fused kernel
+  /// sums the terms in another order): a switch for checking the one against the other.
   bool fused_bond_kernel = true;
 
   void validate() const {

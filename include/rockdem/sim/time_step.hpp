@@ -90,8 +90,8 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
       const vector dx = p.x[c.b] - p.x[c.a];
       const double d = dx.norm();
       const double ref = 0.5e-3 * (p.r[c.a] + p.r[c.b]);
-      const typename frames::contact g = frames::contact::at(
-          dx, d, p.r[c.a], p.r[c.b], std::max(p.r[c.a] + p.r[c.b] - d, ref));
+      const typename frames::contact g =
+          frames::contact::at(dx, d, p.r[c.a], p.r[c.b], std::max(p.r[c.a] + p.r[c.b] - d, ref));
       double k = law.tangent_stiffness(c.s, g.delta);
       if (damping) k = sim.law.damper.coefficient(mij(c.a, c.b), k);
       visit(c.a, c.b, g.normal_jacobian(), k);
@@ -111,15 +111,15 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
 
 /// @brief y = M^{-1/2} K M^{-1/2} x (or with C for damping).
 template <class M>
-void apply_normalized(const simulation<M>& sim, bool damping, const dof_vector<typename M::space>& x,
-                      dof_vector<typename M::space>& y, const std::vector<double>& st,
-                      const std::vector<double>& sr) {
+void apply_normalized(const simulation<M>& sim, bool damping,
+                      const dof_vector<typename M::space>& x, dof_vector<typename M::space>& y,
+                      const std::vector<double>& st, const std::vector<double>& sr) {
   y.assign(x.t.size());
   for_each_term(sim, damping, [&](index_t a, index_t b, const auto& g, double k) {
     const auto &ga = g.ga, &gb = g.gb;
     const auto &gra = g.gra, &grb = g.grb;
-    const double s = st[a] * ga.dot(x.t[a]) + dot_of(sr[a] * gra, x.r[a]) +
-                     st[b] * gb.dot(x.t[b]) + dot_of(sr[b] * grb, x.r[b]);
+    const double s = st[a] * ga.dot(x.t[a]) + dot_of(sr[a] * gra, x.r[a]) + st[b] * gb.dot(x.t[b]) +
+                     dot_of(sr[b] * grb, x.r[b]);
     y.t[a] += (k * s * st[a]) * ga;
     y.r[a] += k * s * sr[a] * gra;
     y.t[b] += (k * s * st[b]) * gb;
@@ -144,7 +144,8 @@ double largest_eigenvalue(const simulation<M>& sim, bool damping, int iterations
   std::vector<double> row(dofs * n, 0.0);
   for_each_term(sim, damping, [&](index_t a, index_t b, const auto& g, double k) {
     double ea[dofs], eb[dofs];
-    for (int q = 0; q < nt; ++q) ea[q] = st[a] * component(g.ga, q), eb[q] = st[b] * component(g.gb, q);
+    for (int q = 0; q < nt; ++q)
+      ea[q] = st[a] * component(g.ga, q), eb[q] = st[b] * component(g.gb, q);
     for (int q = 0; q < nr; ++q)
       ea[nt + q] = sr[a] * component(g.gra, q), eb[nt + q] = sr[b] * component(g.grb, q);
     double sa = 0, sb = 0;
