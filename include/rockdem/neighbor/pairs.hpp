@@ -5,6 +5,7 @@
 /// disks is below the Verlet skin and the pair is not bonded.
 
 #include "rockdem/core/error.hpp"
+#include "rockdem/core/space.hpp"
 #include "rockdem/core/types.hpp"
 
 #include <algorithm>
@@ -156,6 +157,15 @@ public:
 private:
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<index_t> start_, cell_of_, members_, fill_;
+};
+
+/// @brief The neighbour grid of a space (core/space.hpp): its `find_pairs` over the space's
+/// positions gives the candidate pairs. The plane's is the cell list above.
+template <class Space>
+struct grid_of;
+template <>
+struct grid_of<space<2>> {
+  using type = cell_list;
 };
 
 }  // namespace rockdem::neighbor

@@ -87,7 +87,7 @@ struct state {
 template <class M>
 struct scratch {
   loads<M::rotational, M::implicit_damping, typename M::space> load;
-  neighbor::cell_list cells;
+  typename neighbor::grid_of<typename M::space>::type cells;  ///< the space's neighbour grid
   neighbor::exclusion excluded;
   neighbor::pair_list pairs;
   neighbor::pair_list broken;  ///< bonds broken in this step
