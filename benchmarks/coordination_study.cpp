@@ -17,7 +17,8 @@
 // Each variant runs on packing seeds 1 .. --seeds, one run at a time on one thread (--threads).
 //
 // Outputs in --out DIR: coordination.csv (variant, seed, particles, bonds, coordination,
-// porosity, E_GPa, E_over_Ep, nu, ucs_MPa) and coordination.svg (E / E_p and nu of every run
+// porosity, E_GPa, E_over_Ep, nu, ucs_MPa, loose_fraction: the share of the disks with at most
+// one bond, gauge_min_bonds: the fewest bonds of the four gauge disks) and coordination.svg (E / E_p and nu of every run
 // against its coordination, the paper's Table 3 values as horizontal lines, and the regular
 // triangular lattice's uniform-strain limit at coordination 6). --only NAME runs one variant.
 
@@ -92,6 +93,8 @@ struct row {
   std::uint64_t seed = 0;
   std::size_t particles = 0, bonds = 0;
   double coordination = 0, porosity = 0;
+  double loose = 0;             // share of the disks with at most one bond
+  int gauge_bonds = 0;          // the fewest bonds of the gauges' four particles
   double E_GPa = NAN, E_over_Ep = NAN, nu = NAN, ucs_MPa = NAN;
 };
 
@@ -118,6 +121,15 @@ row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
   auto t = lab::make_compression_test<paper_model>(pk, so.width, so.height, p.model.make_laws(),
                                                    p.model.make_settings(), p.model.make_platen(),
                                                    static_cast<std::uint64_t>(p.record_every));
+  // What the gauges stand on: a disk left with one bond or none is loose in the packing.
+  std::vector<int> degree(pk.x.size(), 0);
+  for (const auto& [a, b] : pk.bonds) ++degree[a], ++degree[b];
+  out.loose = static_cast<double>(std::count_if(degree.begin(), degree.end(),
+                                                [](int d) { return d <= 1; })) /
+              static_cast<double>(degree.size());
+  const auto& g = t.rig.gauges;
+  out.gauge_bonds = std::min({degree[g.radial.lo], degree[g.radial.hi], degree[g.axial.lo],
+                              degree[g.axial.hi]});
   control::axial_strain c;
   c.velocity = p.platen_velocity;
   c.interval = 1000;
@@ -131,10 +143,11 @@ row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
     out.nu = res.elastic->poissons_ratio;
   }
   std::fprintf(stderr,
-               "%-10s seed %llu: %zu disks, %zu bonds, coordination %.3f, porosity %.4f, E %.2f "
+               "%-10s seed %llu: %zu disks, %zu bonds, coordination %.3f, porosity %.4f, %.2f%% "
+               "of the disks with at most one bond, gauge disks with at least %d, E %.2f "
                "GPa (E/E_p %.4f), nu %.4f, UCS %.1f MPa, %llu steps, %s%s\n",
                v.name.c_str(), static_cast<unsigned long long>(seed), out.particles, out.bonds,
-               out.coordination, out.porosity, out.E_GPa, out.E_over_Ep, out.nu, out.ucs_MPa,
+               out.coordination, out.porosity, 100.0 * out.loose, out.gauge_bonds, out.E_GPa, out.E_over_Ep, out.nu, out.ucs_MPa,
                static_cast<unsigned long long>(t.sim.st.step), lab::to_string(why),
                res.elastic ? "" : (" (no E, nu: " + res.elastic_error + ")").c_str());
   return out;
@@ -199,11 +212,12 @@ int run(const parameters& p) {
   if (!found) throw parameter_error("only = '" + p.only + "' is not a variant");
   std::ostringstream csv;
   csv.precision(6);
-  csv << "variant,seed,particles,bonds,coordination,porosity,E_GPa,E_over_Ep,nu,ucs_MPa\n";
+  csv << "variant,seed,particles,bonds,coordination,porosity,E_GPa,E_over_Ep,nu,ucs_MPa,"
+         "loose_fraction,gauge_min_bonds\n";
   for (const row& r : rows)
     csv << r.variant << ',' << r.seed << ',' << r.particles << ',' << r.bonds << ','
         << r.coordination << ',' << r.porosity << ',' << r.E_GPa << ',' << r.E_over_Ep << ','
-        << r.nu << ',' << r.ucs_MPa << '\n';
+        << r.nu << ',' << r.ucs_MPa << ',' << r.loose << ',' << r.gauge_bonds << '\n';
   io::write_file_atomically(out / "coordination.csv", csv.str());
   io::write_file_atomically(out / "coordination.svg", figure(rows, p.model.poisson));
   std::fprintf(stderr, "paper (Table 3, axial): E / E_p %.3f, nu %.3f, UCS %.1f MPa\n",
