@@ -18,9 +18,10 @@
 //
 // Outputs in --out DIR: coordination.csv (variant, seed, particles, bonds, coordination,
 // porosity, E_GPa, E_over_Ep, nu, ucs_MPa, loose_fraction: the share of the disks with at most
-// one bond, gauge_min_bonds: the fewest bonds of the four gauge disks) and coordination.svg (E / E_p and nu of every run
-// against its coordination, the paper's Table 3 values as horizontal lines, and the regular
-// triangular lattice's uniform-strain limit at coordination 6). --only NAME runs one variant.
+// one bond, gauge_min_bonds: the fewest bonds of the four gauge disks) and coordination.svg
+// (E / E_p and nu of every run against its coordination, the paper's Table 3 values as
+// horizontal lines, and the regular triangular lattice's uniform-strain limit at coordination
+// 6). --only NAME runs one variant.
 
 #include <rockdem/control/axial_strain.hpp>
 #include <rockdem/io/atomic_file.hpp>
@@ -93,8 +94,8 @@ struct row {
   std::uint64_t seed = 0;
   std::size_t particles = 0, bonds = 0;
   double coordination = 0, porosity = 0;
-  double loose = 0;             // share of the disks with at most one bond
-  int gauge_bonds = 0;          // the fewest bonds of the gauges' four particles
+  double loose = 0;     // share of the disks with at most one bond
+  int gauge_bonds = 0;  // the fewest bonds of the gauges' four particles
   double E_GPa = NAN, E_over_Ep = NAN, nu = NAN, ucs_MPa = NAN;
 };
 
@@ -124,12 +125,12 @@ row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
   // What the gauges stand on: a disk left with one bond or none is loose in the packing.
   std::vector<int> degree(pk.x.size(), 0);
   for (const auto& [a, b] : pk.bonds) ++degree[a], ++degree[b];
-  out.loose = static_cast<double>(std::count_if(degree.begin(), degree.end(),
-                                                [](int d) { return d <= 1; })) /
+  out.loose = static_cast<double>(
+                  std::count_if(degree.begin(), degree.end(), [](int d) { return d <= 1; })) /
               static_cast<double>(degree.size());
   const auto& g = t.rig.gauges;
-  out.gauge_bonds = std::min({degree[g.radial.lo], degree[g.radial.hi], degree[g.axial.lo],
-                              degree[g.axial.hi]});
+  out.gauge_bonds =
+      std::min({degree[g.radial.lo], degree[g.radial.hi], degree[g.axial.lo], degree[g.axial.hi]});
   control::axial_strain c;
   c.velocity = p.platen_velocity;
   c.interval = 1000;
@@ -147,8 +148,9 @@ row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
                "of the disks with at most one bond, gauge disks with at least %d, E %.2f "
                "GPa (E/E_p %.4f), nu %.4f, UCS %.1f MPa, %llu steps, %s%s\n",
                v.name.c_str(), static_cast<unsigned long long>(seed), out.particles, out.bonds,
-               out.coordination, out.porosity, 100.0 * out.loose, out.gauge_bonds, out.E_GPa, out.E_over_Ep, out.nu, out.ucs_MPa,
-               static_cast<unsigned long long>(t.sim.st.step), lab::to_string(why),
+               out.coordination, out.porosity, 100.0 * out.loose, out.gauge_bonds, out.E_GPa,
+               out.E_over_Ep, out.nu, out.ucs_MPa, static_cast<unsigned long long>(t.sim.st.step),
+               lab::to_string(why),
                res.elastic ? "" : (" (no E, nu: " + res.elastic_error + ")").c_str());
   return out;
 }
