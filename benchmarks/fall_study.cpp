@@ -67,6 +67,7 @@ struct parameters {
   double bond_strength_weibull = 0;  // Weibull modulus of the strength scatter; 0: none
   std::int64_t bond_strength_seed = 0;
   std::string trials;  // --mode control: the rollback's trials to this CSV file (empty: not)
+  std::int64_t gauge_min_bonds = 0;  // gauges on the nearest disks with this many bonds (0: any)
 };
 
 io::options make_options(parameters& p) {
@@ -101,6 +102,9 @@ io::options make_options(parameters& p) {
             "0: every bond at the paper's strengths")
       .integer("bond_strength_seed", p.bond_strength_seed, 0, 1'000'000'000,
                "--bond_strength_weibull: redraws the factors on the same packing")
+      .integer("gauge_min_bonds", p.gauge_min_bonds, 0, 12,
+               "place each gauge on the nearest disk with at least this many bonds (0: the "
+               "nearest disk, as the paper; measure::well_bonded)")
       .text("trials", p.trials,
             "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
             "trial, platen_velocity_m_s, error_over_scale, axial_stress_MPa, cracks at the "
@@ -143,9 +147,14 @@ lab::compression_test<M> build_test(const parameters& p, const laws<M>& law,
                                     std::int64_t record_every) {
   const lab::specimen_options so = p.model.make_specimen();
   const lab::packed_specimen pk = lab::pack_rectangle(so);
-  return lab::make_compression_test<M>(pk.packing, so.width, so.height, law,
-                                       p.model.make_settings(), p.model.make_platen(),
-                                       static_cast<std::uint64_t>(record_every), false);
+  auto t = lab::make_compression_test<M>(pk.packing, so.width, so.height, law,
+                                         p.model.make_settings(), p.model.make_platen(),
+                                         static_cast<std::uint64_t>(record_every), false);
+  if (p.gauge_min_bonds > 0)  // before the first step: every strain is still zero
+    t.rig.gauges = measure::place_gauges(t.sim.st.particles.x, 0.0, 0.0, so.width, so.height, 0.9,
+                                         measure::well_bonded(pk.packing.x.size(), pk.packing.bonds,
+                                                              static_cast<int>(p.gauge_min_bonds)));
+  return t;
 }
 
 /// The stop criteria of lab::run_paper_ucs for loading options `l`.

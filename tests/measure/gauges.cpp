@@ -1,7 +1,8 @@
 // Strain gauges (section 3.2, Fig 5, eq 25-26; local regions of section 5.3, Fig 13):
 //  - eq 25-26 evaluated by hand on a few moved particles: positive in shortening, the radial
 //    strain negative when the specimen widens, and each gauge blind to the other axis;
-//  - place_gauges picks the particles nearest to the middles of the edges at 90% span;
+//  - place_gauges picks the particles nearest to the middles of the edges at 90% span, and with
+//    an eligibility mask (well_bonded) the nearest eligible ones;
 //  - place_local_gauges numbers the 3 x 3 regions 1..9 row by row from the top left (element
 //    k-1 is region k), and a deformation confined to one region shows only in its gauges.
 #include <rockdem/measure/gauges.hpp>
@@ -186,4 +187,43 @@ TEST_CASE("place_local_gauges: regions 1..9 row by row from the top left (Fig 13
     CHECK(g[static_cast<std::size_t>(k - 1)].radial_strain(x) ==
           doctest::Approx(expected).epsilon(1e-9).scale(1.0));
   }
+}
+
+TEST_CASE("place_gauges with well_bonded: the nearest disk that keeps enough bonds") {
+  // The 1 mm grid of the test above, every disk bonded to its right and upper neighbours, less
+  // every bond of the four disks place_gauges picks: those keep none, their neighbours one
+  // fewer (three inside the grid, two on its edge).
+  const grid gr(20, 60);
+  const index_t picked[4] = {3 * 20 + 10, 57 * 20 + 10, 30 * 20 + 1, 30 * 20 + 19};
+  const auto is_picked = [&](index_t k) {
+    return k == picked[0] || k == picked[1] || k == picked[2] || k == picked[3];
+  };
+  std::vector<std::pair<index_t, index_t>> bonds;
+  for (int j = 0; j < gr.ny; ++j)
+    for (int i = 0; i < gr.nx; ++i) {
+      const auto k = static_cast<index_t>(j * gr.nx + i);
+      for (const index_t m : {i + 1 < gr.nx ? k + 1 : k, j + 1 < gr.ny ? k + gr.nx : k})
+        if (m != k && !is_picked(k) && !is_picked(m)) bonds.emplace_back(k, m);
+    }
+  const auto ok = rockdem::measure::well_bonded(gr.x.size(), bonds, 3);
+  for (const index_t k : picked) CHECK_FALSE(ok[k]);
+  // The nearest disks with three bonds or more, 0.76 mm from the monitored points (ties go to
+  // the lower index): for (10, 3) and (10, 57) mm, (10.3, 2.3) and (10.3, 56.3) before
+  // (9.3, 3.3) and (9.3, 57.3); for (1, 30) mm, (1.3, 29.3), (0.3, 30.3) on the left edge
+  // keeping two; for (19, 30) mm, (18.3, 30.3), (19.3, 29.3) on the right edge keeping two.
+  const auto g = rockdem::measure::place_gauges(gr.x, 0.0, 0.0, 0.020, 0.060, 0.9, ok);
+  CHECK(g.axial.lo == 2 * 20 + 10);
+  CHECK(g.axial.hi == 56 * 20 + 10);
+  CHECK(g.radial.lo == 29 * 20 + 1);
+  CHECK(g.radial.hi == 30 * 20 + 18);
+  // Without the mask, the paper's rule: the nearest disks.
+  const auto plain = rockdem::measure::place_gauges(gr.x, 0.0, 0.0, 0.020, 0.060);
+  CHECK(plain.axial.lo == picked[0]);
+  // A mask of the wrong size, or one that admits no disk, is refused.
+  CHECK_THROWS_AS(
+      rockdem::measure::place_gauges(gr.x, 0.0, 0.0, 0.020, 0.060, 0.9, std::vector<bool>(3, true)),
+      rockdem::parameter_error);
+  CHECK_THROWS_AS(rockdem::measure::place_gauges(gr.x, 0.0, 0.0, 0.020, 0.060, 0.9,
+                                                 std::vector<bool>(gr.x.size(), false)),
+                  rockdem::parameter_error);
 }

@@ -6,9 +6,11 @@
 #include "rockdem/core/error.hpp"
 #include "rockdem/core/types.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace rockdem::measure {
@@ -26,11 +28,17 @@ struct gauge {
   }
 };
 
-/// @brief The particle closest to a point (ties broken by index: deterministic).
-inline index_t nearest(const std::vector<vec2>& x, const vec2& target) {
+/// @brief The particle closest to a point (ties broken by index: deterministic), among those
+/// with `eligible[i]` where `eligible` is not empty.
+inline index_t nearest(const std::vector<vec2>& x, const vec2& target,
+                       const std::vector<bool>& eligible = {}) {
+  if (!eligible.empty() && eligible.size() != x.size())
+    throw parameter_error("gauge: " + std::to_string(eligible.size()) + " eligibility flags for " +
+                          std::to_string(x.size()) + " particles");
   index_t best = 0;
   double d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!eligible.empty() && !eligible[i]) continue;
     const double e = (x[i] - target).squaredNorm();
     if (e < d) {
       d = e;
@@ -40,11 +48,15 @@ inline index_t nearest(const std::vector<vec2>& x, const vec2& target) {
   return best;
 }
 
-/// @brief A gauge between the particles nearest to two points on one axis.
-inline gauge make_gauge(const std::vector<vec2>& x, const vec2& lo, const vec2& hi, int axis) {
+/// @brief A gauge between the particles nearest to two points on one axis (among the eligible,
+/// as for nearest()).
+inline gauge make_gauge(const std::vector<vec2>& x, const vec2& lo, const vec2& hi, int axis,
+                        const std::vector<bool>& eligible = {}) {
+  if (!eligible.empty() && std::find(eligible.begin(), eligible.end(), true) == eligible.end())
+    throw parameter_error("gauge: no particle is eligible");
   gauge g;
-  g.lo = nearest(x, lo);
-  g.hi = nearest(x, hi);
+  g.lo = nearest(x, lo, eligible);
+  g.hi = nearest(x, hi, eligible);
   g.axis = axis;
   g.span0 = x[g.hi][axis] - x[g.lo][axis];
   if (!(g.span0 > 0)) throw parameter_error("gauge: the two monitored particles coincide");
@@ -59,15 +71,28 @@ struct region_gauges {
   double radial_strain(const std::vector<vec2>& x) const { return radial.strain(x); }
 };
 
+/// @brief The gauges of a region; with `eligible` not empty, each on the nearest eligible
+/// particle (for example the well-bonded ones: well_bonded()).
 inline region_gauges place_gauges(const std::vector<vec2>& x, double x0, double y0, double w,
-                                  double h, double span = 0.9) {
+                                  double h, double span = 0.9,
+                                  const std::vector<bool>& eligible = {}) {
   require_open("gauge_span", span, 0.0, 1.0 + 1e-12);
   const double cx = x0 + 0.5 * w, cy = y0 + 0.5 * h;
   const double mx = 0.5 * (1.0 - span), my = 0.5 * (1.0 - span);
   region_gauges g;
-  g.axial = make_gauge(x, {cx, y0 + my * h}, {cx, y0 + (1.0 - my) * h}, 1);
-  g.radial = make_gauge(x, {x0 + mx * w, cy}, {x0 + (1.0 - mx) * w, cy}, 0);
+  g.axial = make_gauge(x, {cx, y0 + my * h}, {cx, y0 + (1.0 - my) * h}, 1, eligible);
+  g.radial = make_gauge(x, {x0 + mx * w, cy}, {x0 + (1.0 - mx) * w, cy}, 0, eligible);
   return g;
+}
+
+/// @brief Which of n particles have at least `min_bonds` bonds in `bonds` (pairs of indices).
+template <class Bonds>
+std::vector<bool> well_bonded(std::size_t n, const Bonds& bonds, int min_bonds) {
+  std::vector<int> degree(n, 0);
+  for (const auto& [a, b] : bonds) ++degree[a], ++degree[b];
+  std::vector<bool> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = degree[i] >= min_bonds;
+  return out;
 }
 
 /// @brief The 3 x 3 local regions of section 5.3 (Fig 13), numbered 1..9 row by row from the
