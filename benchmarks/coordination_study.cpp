@@ -123,8 +123,7 @@ row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
                                                    p.model.make_settings(), p.model.make_platen(),
                                                    static_cast<std::uint64_t>(p.record_every));
   // What the gauges stand on: a disk left with one bond or none is loose in the packing.
-  std::vector<int> degree(pk.x.size(), 0);
-  for (const auto& [a, b] : pk.bonds) ++degree[a], ++degree[b];
+  const std::vector<int> degree = measure::bond_counts(pk.x.size(), pk.bonds);
   out.loose = static_cast<double>(
                   std::count_if(degree.begin(), degree.end(), [](int d) { return d <= 1; })) /
               static_cast<double>(degree.size());

@@ -85,11 +85,18 @@ inline region_gauges place_gauges(const std::vector<vec2>& x, double x0, double 
   return g;
 }
 
+/// @brief How many bonds each of n particles has in `bonds` (pairs of indices).
+template <class Bonds>
+std::vector<int> bond_counts(std::size_t n, const Bonds& bonds) {
+  std::vector<int> degree(n, 0);
+  for (const auto& [a, b] : bonds) ++degree[a], ++degree[b];
+  return degree;
+}
+
 /// @brief Which of n particles have at least `min_bonds` bonds in `bonds` (pairs of indices).
 template <class Bonds>
 std::vector<bool> well_bonded(std::size_t n, const Bonds& bonds, int min_bonds) {
-  std::vector<int> degree(n, 0);
-  for (const auto& [a, b] : bonds) ++degree[a], ++degree[b];
+  const std::vector<int> degree = bond_counts(n, bonds);
   std::vector<bool> out(n);
   for (std::size_t i = 0; i < n; ++i) out[i] = degree[i] >= min_bonds;
   return out;
