@@ -28,8 +28,16 @@
 // at an interval's end answers the platen rate. --bond_strength_weibull M scatters the bonds'
 // strengths (bond::weibull_strength over the paper's bond: each bond's sigma_c and tau_c times
 // one factor of a Weibull law of modulus M and mean 1, --bond_strength_seed), in every mode:
-// whether a heterogeneous specimen fails in smaller bursts.
+// whether a heterogeneous specimen fails in smaller bursts. --bond_softening R makes every bond
+// soften instead of snapping (bond::linear_softening over the paper's bond: the load falls linearly
+// from the strength to zero over R times the deformation at the strength), in every mode: whether
+// bonds that dissipate a finite work as they break let the control follow the fall. --mode control
+// --feedback rows_mean|rows_largest holds, instead of the paper's single radial gauge at
+// mid-height, the mean or the largest widening of --feedback_rows radial gauges between edge
+// particles spread over the height (control::lateral_rows): whether a feedback that sees a band
+// forming anywhere lets the rollback follow the fall.
 
+#include <rockdem/bond/linear_softening.hpp>
 #include <rockdem/bond/weibull_strength.hpp>
 #include <rockdem/damping/local_cundall.hpp>
 #include <rockdem/io/atomic_file.hpp>
@@ -66,8 +74,11 @@ struct parameters {
   double local_damping_alpha = 0.7;
   double bond_strength_weibull = 0;  // Weibull modulus of the strength scatter; 0: none
   std::int64_t bond_strength_seed = 0;
-  std::string trials;  // --mode control: the rollback's trials to this CSV file (empty: not)
+  double bond_softening = 0;  // softening ratio of the bonds (bond::linear_softening); 0: brittle
+  std::string trials;         // --mode control: the rollback's trials to this CSV file (empty: not)
   std::int64_t gauge_min_bonds = 0;  // gauges on the nearest disks with this many bonds (0: any)
+  std::string feedback = "gauge";    // --mode control: gauge, rows_mean or rows_largest
+  std::int64_t feedback_rows = 9;
 };
 
 io::options make_options(parameters& p) {
@@ -102,9 +113,20 @@ io::options make_options(parameters& p) {
             "0: every bond at the paper's strengths")
       .integer("bond_strength_seed", p.bond_strength_seed, 0, 1'000'000'000,
                "--bond_strength_weibull: redraws the factors on the same packing")
+      .real("bond_softening", p.bond_softening, 0, 1000,
+            "softening ratio R of the bonds: past its strength a bond's load falls linearly to "
+            "zero over R times the deformation at the strength, and it breaks there "
+            "(bond::linear_softening); 0: the paper's brittle bonds")
       .integer("gauge_min_bonds", p.gauge_min_bonds, 0, 12,
                "place each gauge on the nearest disk with at least this many bonds (0: the "
                "nearest disk, as the paper; measure::well_bonded)")
+      .choice("feedback", p.feedback, {"gauge", "rows_mean", "rows_largest"},
+              "--mode control: what the rollback holds on its ramp: gauge, the paper's radial "
+              "gauge at mid-height; rows_mean / rows_largest, the mean / the largest widening of "
+              "--feedback_rows radial gauges between the edge particles spread over the height "
+              "(control::lateral_rows, a variant)")
+      .integer("feedback_rows", p.feedback_rows, 1, 1000,
+               "--feedback rows_*: the number of rows of edge gauges over the height")
       .text("trials", p.trials,
             "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
             "trial, platen_velocity_m_s, error_over_scale, axial_stress_MPa, cracks at the "
@@ -165,14 +187,10 @@ lab::stop_options stop_of(const lab::loading_options& l) {
   return stop;
 }
 
-/// --mode control: one run of the radial control (the rollback, as paper_ucs --control radial
-/// runs it) and its fall; with --trials, every trial of the rollback.
-template <class M>
-int run_control(const parameters& p, const laws<M>& law) {
-  auto t = build_test(p, law, p.loading.record_every);
+/// The run of --mode control with the rollback `c` on test `t`.
+template <class M, class Control>
+int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c) {
   auto& r = t.rig;
-  control::rollback<> c =
-      lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt);
   std::ostringstream trials;
   trials.precision(10);
   trials << "start_time_s,trial,platen_velocity_m_s,error_over_scale,axial_stress_MPa,cracks\n";
@@ -193,16 +211,36 @@ int run_control(const parameters& p, const laws<M>& law) {
   const lab::ucs_results res = lab::analyse(r.curve, 0, r.interval_log);
   const auto& f = res.fall;
   std::printf(
-      "seed=%lld damping=%s bond_strength_weibull=%g ucs_MPa=%.3f stop=%s control_failure=%d "
+      "seed=%lld damping=%s bond_strength_weibull=%g bond_softening=%g feedback=%s ucs_MPa=%.3f "
+      "stop=%s control_failure=%d "
       "behaviour=%s "
       "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
       "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
       static_cast<long long>(p.model.seed), p.damping.c_str(), p.bond_strength_weibull,
-      res.ucs / 1e6, failure.empty() ? lab::to_string(why) : "control_failure",
-      failure.empty() ? 0 : 1, measure::to_string(res.behaviour), f.points, f.intervals,
-      f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat);
+      p.bond_softening, p.feedback.c_str(), res.ucs / 1e6,
+      failure.empty() ? lab::to_string(why) : "control_failure", failure.empty() ? 0 : 1,
+      measure::to_string(res.behaviour), f.points, f.intervals, f.intervals_out_of_tolerance,
+      100 * f.max_drop, 100 * f.max_rise, f.retreat);
   if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
   return 0;
+}
+
+/// --mode control: one run of the radial control (the rollback, as paper_ucs --control radial
+/// runs it, on the paper's gauge or, with --feedback rows_*, on the edge gauges' rows) and its
+/// fall; with --trials, every trial of the rollback.
+template <class M>
+int run_control(const parameters& p, const laws<M>& law) {
+  auto t = build_test(p, law, p.loading.record_every);
+  if (p.feedback == "gauge")
+    return run_control_with(
+        p, t, lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt));
+  const lab::specimen_options so = p.model.make_specimen();
+  control::lateral_rows rows;
+  rows.rows = measure::place_edge_gauges(t.sim.st.particles.x, 0.0, 0.0, so.width, so.height,
+                                         static_cast<int>(p.feedback_rows));
+  rows.largest = p.feedback == "rows_largest";
+  return run_control_with(p, t,
+                          lab::radial_rollback(p.loading, p.model, so.height, t.sim.dt, rows));
 }
 
 template <class M>
@@ -312,7 +350,7 @@ int run_model(const parameters& p, const laws<M>& law) {
     if (c[i].step > held.step && cracks(c[i]) > cracks(c[i - 1])) last_crack_step = c[i].step;
   std::printf(
       "particles=%zu bonds=%zu seed=%lld damping=%s damping_ratio=%g local_damping_alpha=%g "
-      "bond_strength_weibull=%g "
+      "bond_strength_weibull=%g bond_softening=%g "
       "dt_s=%.6e four_transits_us=%.3f "
       "peak_MPa=%.3f peak_step=%llu hold_step=%llu hold_stress_pct=%.2f collapsed=%d "
       "hold_steps_run=%llu end_stress_pct=%.2f to_90_steps=%lld to_75_steps=%lld "
@@ -320,8 +358,8 @@ int run_model(const parameters& p, const laws<M>& law) {
       "fall_max_rise_pct=%.2f hold_velocity=%g cracks_at_peak=%llu cracks_at_hold=%llu "
       "cracks_at_end=%llu last_crack_after_hold_steps=%llu\n",
       sim.st.particles.size(), bonds, static_cast<long long>(p.model.seed), p.damping.c_str(),
-      p.model.damping_ratio, p.local_damping_alpha, p.bond_strength_weibull, dt, transits * 1e6,
-      peak / 1e6, static_cast<unsigned long long>(c1[ip].step),
+      p.model.damping_ratio, p.local_damping_alpha, p.bond_strength_weibull, p.bond_softening, dt,
+      transits * 1e6, peak / 1e6, static_cast<unsigned long long>(c1[ip].step),
       static_cast<unsigned long long>(held.step), 100 * held.axial_stress / peak, collapsed ? 1 : 0,
       static_cast<unsigned long long>(hold_steps), 100 * c.back().axial_stress / peak,
       steps_below(c, from, peak, 0.9), steps_below(c, from, peak, 0.75),
@@ -363,6 +401,14 @@ int run_with_bond(const parameters& p, const Bond& bond) {
 
 int run(const parameters& p) {
   const bond::timoshenko_beam paper = p.model.make_laws().bond;
+  if (p.bond_softening > 0) {
+    if (p.bond_strength_weibull > 0)
+      throw parameter_error("bond_softening and bond_strength_weibull: give one of the two");
+    bond::linear_softening<bond::timoshenko_beam> soft;
+    soft.law = paper;
+    soft.softening_ratio = p.bond_softening;
+    return run_with_bond(p, soft);
+  }
   if (p.bond_strength_weibull == 0) return run_with_bond(p, paper);
   bond::weibull_strength<bond::timoshenko_beam> scattered;
   scattered.law = paper;

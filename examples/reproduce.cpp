@@ -959,7 +959,12 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "bonds' strengths scattered (Weibull m = 2-10, `fall_study --bond_strength_weibull`) "
              "the held specimen stops by itself at 58-97% of the peak for m <= 5, and the "
              "rollback still falls within one interval, in bursts, or with the radial strain out "
-             "of tolerance");
+             "of tolerance; with bonds that soften past their strength (`fall_study "
+             "--bond_softening`, R = 0.3-3) the held specimen collapses as fast or faster and "
+             "no rollback run is followed; holding the mean or the largest widening of 9 rows of "
+             "edge gauges over the height (`--feedback rows_mean|rows_largest`) instead of the "
+             "mid-height gauge, the fall holds at most one interval on 2,001 disks and comes in "
+             "bursts at the paper's size");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();

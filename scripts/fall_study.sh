@@ -6,8 +6,10 @@
 # itself with the platen held still after the peak (benchmarks/fall_study.cpp), against the
 # damping ratio and with Cundall's local damping in place of the dashpots; the rollback's trials
 # in the interval at the peak; the held platen and the rollback with the bonds' strengths
-# scattered (Weibull moduli 2-10, at 2,001 disks and at the paper's size). Prints the tables.
-# About 55 minutes on 2 cores.
+# scattered (Weibull moduli 2-10, at 2,001 disks and at the paper's size); bonds that soften
+# instead of snapping (softening ratios 0.3-3); the rollback on the edge gauges' rows instead of
+# the mid-height gauge (at 2,001 disks and at the paper's size). Prints the tables. About 70
+# minutes on 2 cores.
 #
 #   bash scripts/fall_study.sh [OUT]   (OUT: default out/fall_study)
 #
@@ -22,7 +24,7 @@ build=${BUILD:-build}
 [ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" --target paper_ucs sweep benchmark.fall_study -j"$jobs"
 
-mkdir -p "$out/hold" "$out/trials" "$out/scatter"
+mkdir -p "$out/hold" "$out/trials" "$out/scatter" "$out/softening" "$out/rows"
 # Exit status 3: some runs failed (a rollback that gives up is one of the results); go on.
 rc=0
 "$build/examples/sweep" --file benchmarks/data/fall_study/radial.json --jobs "$jobs" \
@@ -37,7 +39,10 @@ rc=0
 #    the fall's intervals accepted out of tolerance, which paper_ucs does not report;
 #  - every trial of the rollback at its defaults;
 #  - the bonds' strengths scattered (--bond_strength_weibull): the platen held, and the rollback
-#    at its defaults on 2,001 disks and at the paper's size.
+#    at its defaults on 2,001 disks and at the paper's size;
+#  - softening bonds (--bond_softening): the platen held, and the rollback at its defaults and
+#    with a lower speed limit;
+#  - the rollback on the mean and on the largest widening of 9 rows of edge gauges (--feedback).
 runs=$(
   for s in 1 2; do
     for d in 0.25 0.5 1 2 4; do
@@ -60,6 +65,19 @@ runs=$(
     for m in 3 5; do
       echo "scatter/control-9457_seed-${s}_weibull-$m out --mode control --particles 9457 --seed $s --bond_strength_weibull $m --loading_record_every 50"
     done
+    for r in 1 3; do
+      echo "softening/hold_seed-${s}_r-$r txt --seed $s --bond_softening $r"
+    done
+    for r in 0.3 1 2 3; do
+      echo "softening/control_seed-${s}_r-${r}_v-10 out --mode control --seed $s --bond_softening $r --loading_record_every 50"
+    done
+    echo "softening/control_seed-${s}_r-1_v-0.3 out --mode control --seed $s --bond_softening 1 --loading_max_velocity 0.3 --loading_record_every 50"
+    for f in rows_mean rows_largest; do
+      echo "rows/control_seed-${s}_$f out --mode control --seed $s --feedback $f --loading_record_every 50"
+    done
+  done
+  for f in rows_mean rows_largest; do
+    echo "rows/control-9457_seed-1_$f out --mode control --particles 9457 --seed 1 --feedback $f --loading_record_every 50"
   done
   # The scattered specimen under the rollback with a lower speed limit and longer intervals
   # (seed, m, interval (0: the default rule), speed limit).
@@ -263,4 +281,50 @@ for fn in sorted(f for f in os.listdir(sc) if f.startswith("limits_") and f.ends
           f"| {float(c['ucs_MPa']):.1f} | {c['fall_points']} | {c['fall_intervals']} "
           f"| {c['fall_intervals_out_of_tolerance']} | {c['fall_max_drop_pct']} "
           f"| {c['fall_max_rise_pct']} | {verdict} |")
+print("\n## Softening bonds (bond::linear_softening, ratio R: the load falls to zero over R times the "
+      "deformation at the strength): the platen held still after the peak (R = 0: the paper's "
+      "bonds, hold/seed-S_damping-1), and the rollback, recorded every 50 steps\n")
+print("| seed | R | held: peak (MPa) | held: steps from above 95% to 75% | 50% "
+      "| held: end (% peak, steps held) |")
+print("|---|---|---|---|---|---|")
+so = os.path.join(out, "softening")
+for seed in (1, 2):
+    for r in ("0", "1", "3"):
+        path = (os.path.join(out, "hold", f"seed-{seed}_damping-1.txt") if r == "0"
+                else os.path.join(so, f"hold_seed-{seed}_r-{r}.txt"))
+        h = kv_of(path)
+        if h is None:
+            continue
+        print(f"| {seed} | {r} | {float(h['peak_MPa']):.1f} | {reached(h['to_75_steps'])} "
+              f"| {reached(h['to_50_steps'])} | {h['end_stress_pct']}, {h['hold_steps_run']} |")
+print("\n| seed | R | V (m/s) | UCS (MPa) | points | intervals | out of tolerance "
+      "| max drop (% peak) | max rise (% peak) | verdict |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+for seed in (1, 2):
+    for r, v in (("0.3", "10"), ("1", "10"), ("2", "10"), ("3", "10"), ("1", "0.3")):
+        c = kv_of(os.path.join(so, f"control_seed-{seed}_r-{r}_v-{v}.out"))
+        if c is None:
+            continue
+        verdict = "control failure" if c["control_failure"] == "1" else c["behaviour"]
+        print(f"| {seed} | {r} | {v} | {float(c['ucs_MPa']):.1f} | {c['fall_points']} "
+              f"| {c['fall_intervals']} | {c['fall_intervals_out_of_tolerance']} "
+              f"| {c['fall_max_drop_pct']} | {c['fall_max_rise_pct']} | {verdict} |")
+
+print("\n## The rollback on 9 rows of edge gauges (control::lateral_rows): their mean and their "
+      "largest widening in place of the mid-height gauge, recorded every 50 steps\n")
+print("| seed | disks | feedback | UCS (MPa) | points | intervals | out of tolerance "
+      "| max drop (% peak) | max rise (% peak) | verdict |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+ro = os.path.join(out, "rows")
+for size, seeds in (("", (1, 2)), ("-9457", (1,))):
+    for seed in seeds:
+        for f in ("rows_mean", "rows_largest"):
+            c = kv_of(os.path.join(ro, f"control{size}_seed-{seed}_{f}.out"))
+            if c is None:
+                continue
+            disks = "9457 asked" if size else "2001" if seed == 1 else "1988"
+            verdict = "control failure" if c["control_failure"] == "1" else c["behaviour"]
+            print(f"| {seed} | {disks} | {f} | {float(c['ucs_MPa']):.1f} | {c['fall_points']} "
+                  f"| {c['fall_intervals']} | {c['fall_intervals_out_of_tolerance']} "
+                  f"| {c['fall_max_drop_pct']} | {c['fall_max_rise_pct']} | {verdict} |")
 EOF

@@ -4,7 +4,11 @@
 //  - place_gauges picks the particles nearest to the middles of the edges at 90% span, and with
 //    an eligibility mask (well_bonded) the nearest eligible ones;
 //  - place_local_gauges numbers the 3 x 3 regions 1..9 row by row from the top left (element
-//    k-1 is region k), and a deformation confined to one region shows only in its gauges.
+//    k-1 is region k), and a deformation confined to one region shows only in its gauges;
+//  - place_edge_gauges puts one radial gauge per row between the edge particles, and
+//    control::lateral_rows reads their mean and their largest widening, worked out by hand for a
+//    bulge confined to one row (which the mid-height gauge does not see).
+#include <rockdem/control/feedback.hpp>
 #include <rockdem/measure/gauges.hpp>
 
 #include <doctest/doctest.h>
@@ -225,5 +229,44 @@ TEST_CASE("place_gauges with well_bonded: the nearest disk that keeps enough bon
       rockdem::parameter_error);
   CHECK_THROWS_AS(rockdem::measure::place_gauges(gr.x, 0.0, 0.0, 0.020, 0.060, 0.9,
                                                  std::vector<bool>(gr.x.size(), false)),
+                  rockdem::parameter_error);
+}
+
+TEST_CASE("place_edge_gauges and lateral_rows: the rows' mean and largest widening, by hand") {
+  // A 10 x 30 mm grid, 5 rows over the 30 mm height: row k at y = 3 + 6 k mm, between the
+  // centres nearest to (0, y) and (10, y): columns 0 and 9 (x 0.3 and 9.3 mm), span 9 mm.
+  const grid g(10, 30);
+  const auto rows = rockdem::measure::place_edge_gauges(g.x, 0, 0, 10e-3, 30e-3, 5);
+  REQUIRE(rows.size() == 5);
+  for (int k = 0; k < 5; ++k) {
+    CAPTURE(k);
+    CHECK(rows[k].lo == g.nearest_mm(0, 3 + 6 * k));
+    CHECK(rows[k].hi == g.nearest_mm(9.3, 3 + 6 * k));  // the last column, i = 9
+    CHECK(rows[k].axis == 0);
+    CHECK(std::abs(rows[k].span0 - 9e-3) < 1e-15);
+  }
+  // The right edge particle of row 1 moves out by 0.09 mm (1% of the span), that of row 3 by
+  // 0.045 mm, that of row 4 in by 0.018 mm: widenings 1%, 0, 0.5%, 0, -0.2%... in rows 1, 3, 4.
+  struct fake_sim {
+    struct {
+      struct {
+        std::vector<vec2> x;
+      } particles;
+    } st;
+  } s;
+  s.st.particles.x = g.x;
+  s.st.particles.x[rows[1].hi].x() += 0.09e-3;
+  s.st.particles.x[rows[3].hi].x() += 0.045e-3;
+  s.st.particles.x[rows[4].hi].x() -= 0.018e-3;
+  rockdem::control::lateral_rows f;
+  f.rows = rows;
+  const int rig = 0;
+  CHECK(std::abs(f(s, rig) - (0.01 + 0.005 - 0.002) / 5) < 1e-12);
+  f.largest = true;
+  CHECK(std::abs(f(s, rig) - 0.01) < 1e-12);
+  // The mid-height radial gauge of place_gauges sits on row 2 (y = 15 mm), which did not move.
+  const auto mid = rockdem::measure::place_gauges(s.st.particles.x, 0, 0, 10e-3, 30e-3);
+  CHECK(mid.radial_strain(s.st.particles.x) == 0.0);
+  CHECK_THROWS_AS(rockdem::measure::place_edge_gauges(g.x, 0, 0, 10e-3, 30e-3, 0),
                   rockdem::parameter_error);
 }

@@ -303,11 +303,14 @@ inline double advance_limit(const loading_options& l, double initial_velocity) {
 /// loading options as `paper_ucs --control radial` runs it: the target rate, the interval
 /// (rollback_interval), the tolerance, the speed limits (advance_limit) and the first trial's
 /// rule. The first platen speed is the one that gives the target rate at nu = 0.3, a typical
-/// rock Poisson's ratio, which only scales the first guess.
-inline control::rollback<> radial_rollback(const loading_options& l, const paper_parameters& p,
-                                           double height, double dt) {
+/// rock Poisson's ratio, which only scales the first guess. `feedback`: the paper's radial gauge
+/// by default, or another variable on the same target (control::lateral_rows, a variant).
+template <class Feedback = control::radial_strain>
+control::rollback<Feedback> radial_rollback(const loading_options& l, const paper_parameters& p,
+                                            double height, double dt, Feedback feedback = {}) {
   constexpr double nu = 0.3;
-  control::rollback<> c;
+  control::rollback<Feedback> c;
+  c.feedback = std::move(feedback);
   c.rate = l.radial_strain_rate;
   c.interval = rollback_interval(l, p, height, dt);
   c.tolerance = l.tolerance;

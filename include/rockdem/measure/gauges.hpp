@@ -85,6 +85,23 @@ inline region_gauges place_gauges(const std::vector<vec2>& x, double x0, double 
   return g;
 }
 
+/// @brief `rows` radial gauges spread over the height of [x0, x0+w] x [y0, y0+h], each between
+/// the particles nearest to the left and the right edge at the middle of its row (row k at
+/// y0 + (k + 1/2) h / rows): the specimen's lateral extent, row by row, where the paper's single
+/// radial gauge sees the middle of the height only.
+inline std::vector<gauge> place_edge_gauges(const std::vector<vec2>& x, double x0, double y0,
+                                            double w, double h, int rows) {
+  if (!(rows >= 1 && rows <= 1000))
+    rockdem::detail::throw_range("edge_gauge_rows", rows, "[1, 1000]");
+  std::vector<gauge> g;
+  g.reserve(static_cast<std::size_t>(rows));
+  for (int k = 0; k < rows; ++k) {
+    const double y = y0 + (k + 0.5) * h / rows;
+    g.push_back(make_gauge(x, {x0, y}, {x0 + w, y}, 0));
+  }
+  return g;
+}
+
 /// @brief How many bonds each of n particles has in `bonds` (pairs of indices).
 template <class Bonds>
 std::vector<int> bond_counts(std::size_t n, const Bonds& bonds) {
