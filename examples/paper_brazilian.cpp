@@ -5,6 +5,8 @@
 // 15.51 MPa). Outputs go to --out DIR: curve.csv, cracks.csv, summary.json, crack_map.svg and
 // force_displacement.svg. Run with --help for every parameter.
 
+#include <rockdem/bond/timoshenko_beam_coulomb.hpp>
+#include <rockdem/bond/timoshenko_beam_fibre.hpp>
 #include <rockdem/control/axial_strain.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/csv.hpp>
@@ -44,6 +46,8 @@ struct parameters {
   std::int64_t record_every = 20;
   double stop_fraction = 0.5;
   double max_axial_strain = 0.01;
+  std::string bond_tension = "paper";  // or "fibre": bond::timoshenko_beam_fibre
+  double bond_shear_friction = 0;      // > 0: bond::timoshenko_beam_coulomb
 };
 
 io::options make_options(parameters& p) {
@@ -60,20 +64,24 @@ io::options make_options(parameters& p) {
       .real("stop_fraction", p.stop_fraction, 0, 0.99,
             "stop when the force falls below this x peak (with 0.5% of the bonds broken)", true)
       .real("max_axial_strain", p.max_axial_strain, 0, 1,
-            "stop at this diametral strain (axial gauges)", true);
+            "stop at this diametral strain (axial gauges)", true)
+      .choice("bond_tension", p.bond_tension, {"paper", "fibre"},
+              "the bonds' tensile stress: paper, eq 13's F_n / D; fibre, the beam's extreme "
+              "fibre F_n / D - 6 |M| / D^2, bending included (bond::timoshenko_beam_fibre, a "
+              "variant)")
+      .real("bond_shear_friction", p.bond_shear_friction, 0, 10,
+            "mu of a Coulomb shear strength tau_c + mu max(sigma, 0), sigma compressive "
+            "(bond::timoshenko_beam_coulomb, a variant); 0: the paper's tau_c");
   return o;
 }
-
-using M = paper_model;
-using sim_type = simulation<M>;
-using rig_type = lab::rig<M>;
 
 // sigma_t of a point: the rig records F / D as the axial stress.
 double sigma_t(const measure::curve_point& q, double D) {
   return lab::brazilian_strength(q.axial_stress * D, D);
 }
 
-void progress(const sim_type& s, const rig_type& r, double elapsed, bool final = false) {
+template <class M>
+void progress(const simulation<M>& s, const lab::rig<M>& r, double elapsed, bool final = false) {
   const auto& q = r.curve.back();
   double peak = 0;
   for (const auto& c : r.curve) peak = std::max(peak, c.axial_stress);
@@ -111,7 +119,9 @@ std::string brazilian_csv(const std::vector<measure::curve_point>& curve, double
   return out;
 }
 
-int run(parameters& p) {
+/// The test on the model M with the laws `law`.
+template <class M>
+int run_with(parameters& p, const laws<M>& law) {
   const fs::path out = io::make_output_directory(p.out);
 
   const lab::disk_options so = p.model.make_disk(p.diameter_mm * 1e-3);
@@ -123,7 +133,6 @@ int run(parameters& p) {
                pk.stats.particles, pk.stats.bonds, pk.seconds, 1e3 * pk.r_min, 1e3 * pk.r_max,
                pk.stats.porosity, pk.stats.mean_coordination);
 
-  const laws<M> law = p.model.make_laws();
   const settings cfg = p.model.make_settings();
   const boundary::platen steel = p.model.make_platen();
 
@@ -200,6 +209,27 @@ int run(parameters& p) {
                p.out.c_str());
   std::printf("%s\n", io::json_text(j).c_str());
   return 0;
+}
+
+int run(parameters& p) {
+  const laws<paper_model> paper = p.model.make_laws();
+  if (p.bond_shear_friction > 0) {
+    if (p.bond_tension != "paper")
+      throw parameter_error("bond_shear_friction > 0 takes bond_tension paper");
+    laws<model<bond::timoshenko_beam_coulomb>> coulomb;
+    static_cast<bond::timoshenko_beam&>(coulomb.bond) = paper.bond;
+    coulomb.bond.shear_friction = p.bond_shear_friction;
+    coulomb.contact = paper.contact;
+    coulomb.damper = paper.damper;
+    return run_with(p, coulomb);
+  }
+  if (p.bond_tension == "paper") return run_with(p, paper);
+  using fibre_model = model<bond::timoshenko_beam_fibre>;
+  laws<fibre_model> fibre;
+  static_cast<bond::timoshenko_beam&>(fibre.bond) = paper.bond;
+  fibre.contact = paper.contact;
+  fibre.damper = paper.damper;
+  return run_with(p, fibre);
 }
 
 }  // namespace

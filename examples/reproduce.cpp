@@ -983,14 +983,18 @@ std::string document(const parameters& p, const results& r, const std::string& c
                  f(lo.paper->ratio, 0) + " and " + f(hi.paper->tensile / hi.paper->tensile_MPa, 3) +
                  " at ratio " + f(hi.paper->ratio, 0) + "; rockdem's is " + f(per_sigma(lo), 2) +
                  " and " + f(per_sigma(hi), 2) +
-                 ": at low ratios its bonds break in shear before the peak, so the strength "
-                 "stops following sigma_c",
+                 ": at low ratios its bonds break in shear before the peak, crushed under the "
+                 "flat platens, so the strength stops following sigma_c",
              "[laboratory-tension-brazilian.md](laboratory-tension-brazilian.md#what-limits-the-"
              "brazilian-strength), `paper_brazilian` at the paper's size on each case's "
              "parameters (seed 1): 12-17 shear cracks before the peak at ratios 10 and 5, 63-102 "
              "at 2 and 1; ratio 1 with tau_c x4 breaks in tension (10 shear cracks) and gives "
              "0.52 sigma_c; with Table 4's own ratio-1 parameters (nu_p 0.2) 112 of 179 break in "
-             "shear (0.21 sigma_c): the calibrated nu_p < 0 is not the cause");
+             "shear (0.21 sigma_c): the calibrated nu_p < 0 is not the cause; 101 of those 112 are "
+             "in compression and 104 within 0.1 D of a platen; with the bending stress in the "
+             "tensile criterion (`--bond_tension fibre`) ratios 10-2 give 0.21-0.25 sigma_c and "
+             "ratio 1 0.14; with a Coulomb shear strength (`--bond_shear_friction 0.5`) ratio 1 "
+             "gives 0.28-0.29 sigma_c (seeds 1, 2) against 0.42-0.43 at ratio 10");
   }
   diff_row("radial control: post-peak crack energy in the best band", "no band",
            f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",

@@ -6,12 +6,16 @@
 // - one step of a bonded lattice with random velocities and spins, after a stretch, a shear and
 //   a turn of its bond springs: every particle's force and torque agree with the fused kernel's
 //   to 1e-12 of the largest (the two sum the same terms in another order);
-// - a bonded rectangle compressed fast enough that bonds break (the paper's bond and the
-//   parallel bond): the same bonds break in the same steps, and the positions and the cracks'
-//   places stay within 1e-7 of a mean radius of the fused run's over 900 steps;
+// - a bonded rectangle compressed fast enough that bonds break (the paper's bond, the parallel
+//   bond, and the paper's bond on its fibre stress and with a Coulomb shear strength, whose SIMD
+//   breakage tests are thereby held to their check_failure): the same bonds break in the same
+//   steps, and the positions and the cracks' places stay within 1e-7 of a mean radius of the fused
+//   run's over 900 steps;
 // - with 2 and 3 threads it gives its own one-thread run bit for bit (the chunk plan's deferred
 //   bonds and merged cracks go through it as through the fused kernel).
 #include <rockdem/bond/parallel_bond.hpp>
+#include <rockdem/bond/timoshenko_beam_coulomb.hpp>
+#include <rockdem/bond/timoshenko_beam_fibre.hpp>
 
 #include "../support/scenes.hpp"
 #include <doctest/doctest.h>
@@ -121,6 +125,12 @@ TEST_CASE("the Jacobian-form bond kernel follows the fused kernel through breaka
   SUBCASE("the paper's bond") { compare_compressions<rockdem::paper_model>(); }
   SUBCASE("the parallel bond") {
     compare_compressions<rockdem::model<rockdem::bond::parallel_bond>>();
+  }
+  SUBCASE("the paper's bond with the fibre's tension (its lanes against its check_failure)") {
+    compare_compressions<rockdem::model<rockdem::bond::timoshenko_beam_fibre>>();
+  }
+  SUBCASE("the paper's bond with a Coulomb shear strength (its lanes a superset)") {
+    compare_compressions<rockdem::model<rockdem::bond::timoshenko_beam_coulomb>>();
   }
 }
 
