@@ -211,25 +211,30 @@ int run_with(parameters& p, const laws<M>& law) {
   return 0;
 }
 
+/// The paper's contact and damper laws with the bond law `b`.
+template <class Bond>
+laws<model<Bond>> with_bond(const laws<paper_model>& paper, const Bond& b) {
+  laws<model<Bond>> l;
+  l.bond = b;
+  l.contact = paper.contact;
+  l.damper = paper.damper;
+  return l;
+}
+
 int run(parameters& p) {
   const laws<paper_model> paper = p.model.make_laws();
   if (p.bond_shear_friction > 0) {
     if (p.bond_tension != "paper")
       throw parameter_error("bond_shear_friction > 0 takes bond_tension paper");
-    laws<model<bond::timoshenko_beam_coulomb>> coulomb;
-    static_cast<bond::timoshenko_beam&>(coulomb.bond) = paper.bond;
-    coulomb.bond.shear_friction = p.bond_shear_friction;
-    coulomb.contact = paper.contact;
-    coulomb.damper = paper.damper;
-    return run_with(p, coulomb);
+    bond::timoshenko_beam_coulomb coulomb;
+    static_cast<bond::timoshenko_beam&>(coulomb) = paper.bond;
+    coulomb.shear_friction = p.bond_shear_friction;
+    return run_with(p, with_bond(paper, coulomb));
   }
   if (p.bond_tension == "paper") return run_with(p, paper);
-  using fibre_model = model<bond::timoshenko_beam_fibre>;
-  laws<fibre_model> fibre;
-  static_cast<bond::timoshenko_beam&>(fibre.bond) = paper.bond;
-  fibre.contact = paper.contact;
-  fibre.damper = paper.damper;
-  return run_with(p, fibre);
+  bond::timoshenko_beam_fibre fibre;
+  static_cast<bond::timoshenko_beam&>(fibre) = paper.bond;
+  return run_with(p, with_bond(paper, fibre));
 }
 
 }  // namespace

@@ -20,8 +20,8 @@ namespace rockdem::bond {
 /// The law's springs run as they are (the intact, "effective" load f). The load ratio
 /// rho = max(-sigma / sigma_c, |tau| / tau_c) is that of the law's own crack fields (eq 13-14,
 /// or what the law compares to its strengths: the parallel bond's sigma includes the moment), so
-/// rho >= 1 exactly where the law would break. kappa, the largest rho the bond has carried
-/// (1 before), sets the share of the effective load the bond transmits:
+/// rho >= 1 exactly where the law would break. kappa, the largest rho the bond has carried since
+/// it first reached its strength (0 before), sets the share of the effective load it transmits:
 ///
 ///     s(kappa) = 1                                             for kappa <= 1,
 ///     s(kappa) = (rho_u - kappa) / ((rho_u - 1) kappa)         for 1 < kappa < rho_u,
