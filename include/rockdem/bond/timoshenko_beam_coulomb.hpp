@@ -7,7 +7,6 @@
 #include "rockdem/core/error.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <optional>
 
 namespace rockdem::bond {
@@ -21,7 +20,7 @@ namespace rockdem::bond {
 ///
 /// The SIMD lanes run the paper's test (fails_lanes is inherited), which holds wherever this
 /// law's does (tau_c + mu max(sigma, 0) >= tau_c): a group where it holds runs bond by bond
-/// through check_failure, which decides. The crack is logged as the paper's bond logs it.
+/// through check_failure, which decides. The crack is the paper's bond's (its check_failure).
 struct timoshenko_beam_coulomb : timoshenko_beam {
   double shear_friction = 0.5;  ///< mu, in [0, 10]
 
@@ -38,18 +37,12 @@ struct timoshenko_beam_coulomb : timoshenko_beam {
     return f.fn <= -tensile_strength * D || f.fs >= tau || f.fs <= -tau;
   }
 
+  /// @brief The crack where this law's criteria hold: the paper's bond's crack, which its own
+  /// test (a superset of this one) then builds.
   std::optional<crack> check_failure(const state_type& s, const force& f) const {
     if (!fails(s, f)) [[likely]]
       return std::nullopt;
-    crack c;
-    const double D = s.diameter;
-    c.sigma = f.fn / D;
-    c.tau = f.fs / D;
-    c.criterion = (c.sigma < 0.0 && -c.sigma >= tensile_strength) ? break_criterion::tension
-                                                                  : break_criterion::shear;
-    c.mode = classify(c.sigma, c.tau);
-    c.energy = ae_energy(f.fn, f.fs, normal_stiffness(s), shear_stiffness(s));
-    return c;
+    return timoshenko_beam::check_failure(s, f);
   }
 };
 
