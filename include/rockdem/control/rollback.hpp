@@ -20,6 +20,16 @@
 
 namespace rockdem::control {
 
+/// @brief What an interval's rate aims the feedback at (rollback::correction): the target at the
+/// interval's end `goal`, or, with correction < 1 and the feedback y behind its target by `lag`
+/// > 0 at the interval's start, y + the target's rise over the interval + correction x lag, kept
+/// within half the tolerance band around `goal`.
+inline double interval_aim(double y, double lag, double goal, double rise, double correction,
+                           double half_band) {
+  if (correction == 1.0 || !(lag > 0)) return goal;
+  return std::clamp(y + rise + correction * lag, goal - half_band, goal + half_band);
+}
+
 /// @brief Interval control with rollback.
 ///
 /// Target y*(t) = y0 + rate (t - t0). For an interval of T = interval * dt the trials aim at
@@ -187,12 +197,8 @@ private:
     const double scale = std::max(std::abs(goal), rate * T);
     // What the trials aim at: the target itself, or with correction < 1 and the feedback behind
     // its target the target's rate plus that share of the lag, inside half the tolerance band.
-    double aim = goal;
-    const double lag = target(s.st.time) - y_start;  // > 0: the feedback is behind its target
-    if (correction != 1.0 && lag > 0) {
-      const double band = 0.5 * tolerance * scale;
-      aim = std::clamp(y_start + rate * T + correction * lag, goal - band, goal + band);
-    }
+    const double aim = interval_aim(y_start, target(s.st.time) - y_start, goal, rate * T,
+                                    correction, 0.5 * tolerance * scale);
     double v = velocity;
     if (response > 0)
       v = std::clamp((aim - y_start) / (response * T), -max_velocity, advance_limit());
