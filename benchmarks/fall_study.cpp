@@ -17,8 +17,8 @@
 // and the bonds broken by the peak, by the hold and by the end, with the steps from the hold to
 // the last recorded point where more broke. --hold_velocity < 0 backs the platen off from the
 // hold instead of holding it: whether unloading the specimen stops the cracking, and how soon.
-// `--curve FILE` writes the recorded curve of the second pass (step, time_s, axial_strain,
-// radial_strain, axial_stress_MPa, platen_velocity_m_s, cracks).
+// `--curve FILE` writes the recorded curve of the second pass, or of --mode control's run (step,
+// time_s, axial_strain, radial_strain, axial_stress_MPa, platen_velocity_m_s, cracks).
 //
 // --damping local replaces the paper's critical dashpots by Cundall's local damping
 // (damping::local_cundall, --local_damping_alpha), in every mode: how a damping that does not
@@ -35,10 +35,15 @@
 // --feedback rows_mean|rows_largest holds, instead of the paper's single radial gauge at
 // mid-height, the mean or the largest widening of --feedback_rows radial gauges between edge
 // particles spread over the height (control::lateral_rows): whether a feedback that sees a band
-// forming anywhere lets the rollback follow the fall.
+// forming anywhere lets the rollback follow the fall. --mode control --sliding_lookback N judges
+// the feedback every --sliding_check_every steps instead of at each interval's end and, on a
+// miss, goes back --sliding_first_lookback steps (doubled up to N where no rate passes) to search
+// one rate from there (control::sliding_rollback, with paper_ucs's settings otherwise): whether
+// the paper's every-step check with a shorter way back follows the fall.
 
 #include <rockdem/bond/linear_softening.hpp>
 #include <rockdem/bond/weibull_strength.hpp>
+#include <rockdem/control/sliding_rollback.hpp>
 #include <rockdem/damping/local_cundall.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/options.hpp>
@@ -79,6 +84,10 @@ struct parameters {
   std::int64_t gauge_min_bonds = 0;  // gauges on the nearest disks with this many bonds (0: any)
   std::string feedback = "gauge";    // --mode control: gauge, rows_mean or rows_largest
   std::int64_t feedback_rows = 9;
+  std::int64_t sliding_lookback = 0;  // --mode control: control::sliding_rollback's; 0: rollback
+  std::int64_t sliding_check_every = 50;
+  std::int64_t sliding_first_lookback = 200;
+  std::int64_t sliding_max_reruns = 12;
 };
 
 io::options make_options(parameters& p) {
@@ -127,6 +136,18 @@ io::options make_options(parameters& p) {
               "(control::lateral_rows, a variant)")
       .integer("feedback_rows", p.feedback_rows, 1, 1000,
                "--feedback rows_*: the number of rows of edge gauges over the height")
+      .integer("sliding_lookback", p.sliding_lookback, 0, 100'000'000,
+               "--mode control: judge the feedback every --sliding_check_every steps and, on a "
+               "miss, go back this many steps and search one rate from there "
+               "(control::sliding_rollback, a reading of the paper's every-step check); 0: the "
+               "paper's rollback judged at each interval's end (control::rollback)")
+      .integer("sliding_check_every", p.sliding_check_every, 1, 100'000'000,
+               "--sliding_lookback: steps between checks (divides the interval and the lookback)")
+      .integer("sliding_first_lookback", p.sliding_first_lookback, 1, 100'000'000,
+               "--sliding_lookback: steps back of a search's first trials (doubled, up to "
+               "--sliding_lookback, where no rate passes)")
+      .integer("sliding_max_reruns", p.sliding_max_reruns, 1, 1000,
+               "--sliding_lookback: trials per lookback")
       .text("trials", p.trials,
             "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
             "trial, platen_velocity_m_s, error_over_scale, axial_stress_MPa, cracks at the "
@@ -161,6 +182,18 @@ long long steps_below(const std::vector<measure::curve_point>& c, std::size_t fr
   for (std::size_t i = from; i < c.size(); ++i)
     if (c[i].axial_stress < x * peak) return static_cast<long long>(c[i].step - c[from].step);
   return -1;
+}
+
+/// The recorded curve to CSV file `path` (--curve).
+void write_curve(const std::string& path, const std::vector<measure::curve_point>& c) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "step,time_s,axial_strain,radial_strain,axial_stress_MPa,platen_velocity_m_s,cracks\n";
+  for (const auto& q : c)
+    s << q.step << ',' << q.time << ',' << q.axial_strain << ',' << q.radial_strain << ','
+      << q.axial_stress / 1e6 << ',' << q.platen_velocity << ','
+      << q.tensile_cracks + q.shear_cracks << '\n';
+  io::write_file_atomically(path, s.str());
 }
 
 /// The compression test of paper_ucs (lab::run_paper_ucs) with the laws `law`.
@@ -208,21 +241,47 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
     failure = e.what();
   }
   if (!p.trials.empty()) io::write_file_atomically(p.trials, trials.str());
+  if (!p.curve.empty()) write_curve(p.curve, r.curve);
   const lab::ucs_results res = lab::analyse(r.curve, 0, r.interval_log);
   const auto& f = res.fall;
   std::printf(
-      "seed=%lld damping=%s bond_strength_weibull=%g bond_softening=%g feedback=%s ucs_MPa=%.3f "
-      "stop=%s control_failure=%d "
+      "seed=%lld damping=%s bond_strength_weibull=%g bond_softening=%g feedback=%s "
+      "sliding_lookback=%lld ucs_MPa=%.3f stop=%s control_failure=%d reruns=%llu "
+      "rerun_steps=%llu "
       "behaviour=%s "
       "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
       "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
       static_cast<long long>(p.model.seed), p.damping.c_str(), p.bond_strength_weibull,
-      p.bond_softening, p.feedback.c_str(), res.ucs / 1e6,
-      failure.empty() ? lab::to_string(why) : "control_failure", failure.empty() ? 0 : 1,
-      measure::to_string(res.behaviour), f.points, f.intervals, f.intervals_out_of_tolerance,
-      100 * f.max_drop, 100 * f.max_rise, f.retreat);
+      p.bond_softening, p.feedback.c_str(), static_cast<long long>(p.sliding_lookback),
+      res.ucs / 1e6, failure.empty() ? lab::to_string(why) : "control_failure",
+      failure.empty() ? 0 : 1, static_cast<unsigned long long>(r.reruns),
+      static_cast<unsigned long long>(r.rerun_steps), measure::to_string(res.behaviour), f.points,
+      f.intervals, f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat);
   if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
   return 0;
+}
+
+/// The rollback `c` as set, or with --sliding_lookback the same settings judged every
+/// --sliding_check_every steps (control::sliding_rollback).
+template <class M, class Feedback>
+int run_control_as(const parameters& p, lab::compression_test<M>& t,
+                   const control::rollback<Feedback>& c) {
+  if (p.sliding_lookback == 0) return run_control_with(p, t, c);
+  control::sliding_rollback<Feedback> s;
+  s.feedback = c.feedback;
+  s.rate = c.rate;
+  s.interval = c.interval;
+  s.check_every = static_cast<std::uint64_t>(p.sliding_check_every);
+  s.lookback = static_cast<std::uint64_t>(p.sliding_lookback);
+  s.first_lookback = static_cast<std::uint64_t>(p.sliding_first_lookback);
+  s.tolerance = c.tolerance;
+  s.max_reruns = static_cast<int>(p.sliding_max_reruns);
+  s.max_velocity = c.max_velocity;
+  s.max_advance_velocity = c.max_advance_velocity;
+  s.initial_velocity = c.initial_velocity;
+  s.response_memory = c.response_memory;
+  s.correction = c.correction;
+  return run_control_with(p, t, s);
 }
 
 /// --mode control: one run of the radial control (the rollback, as paper_ucs --control radial
@@ -232,15 +291,14 @@ template <class M>
 int run_control(const parameters& p, const laws<M>& law) {
   auto t = build_test(p, law, p.loading.record_every);
   if (p.feedback == "gauge")
-    return run_control_with(
+    return run_control_as(
         p, t, lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt));
   const lab::specimen_options so = p.model.make_specimen();
   control::lateral_rows rows;
   rows.rows = measure::place_edge_gauges(t.sim.st.particles.x, 0.0, 0.0, so.width, so.height,
                                          static_cast<int>(p.feedback_rows));
   rows.largest = p.feedback == "rows_largest";
-  return run_control_with(p, t,
-                          lab::radial_rollback(p.loading, p.model, so.height, t.sim.dt, rows));
+  return run_control_as(p, t, lab::radial_rollback(p.loading, p.model, so.height, t.sim.dt, rows));
 }
 
 template <class M>
@@ -368,15 +426,7 @@ int run_model(const parameters& p, const laws<M>& law) {
       static_cast<unsigned long long>(cracks(held)),
       static_cast<unsigned long long>(cracks(c.back())),
       static_cast<unsigned long long>(last_crack_step - held.step));
-  if (!p.curve.empty()) {
-    std::ostringstream s;
-    s.precision(17);
-    s << "step,time_s,axial_strain,radial_strain,axial_stress_MPa,platen_velocity_m_s,cracks\n";
-    for (const auto& q : c)
-      s << q.step << ',' << q.time << ',' << q.axial_strain << ',' << q.radial_strain << ','
-        << q.axial_stress / 1e6 << ',' << q.platen_velocity << ',' << cracks(q) << '\n';
-    io::write_file_atomically(p.curve, s.str());
-  }
+  if (!p.curve.empty()) write_curve(p.curve, c);
   return 0;
 }
 

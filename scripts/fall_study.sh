@@ -8,8 +8,9 @@
 # in the interval at the peak; the held platen and the rollback with the bonds' strengths
 # scattered (Weibull moduli 2-10, at 2,001 disks and at the paper's size); bonds that soften
 # instead of snapping (softening ratios 0.3-3); the rollback on the edge gauges' rows instead of
-# the mid-height gauge (at 2,001 disks and at the paper's size). Prints the tables. About 70
-# minutes on 2 cores.
+# the mid-height gauge (at 2,001 disks and at the paper's size); the rollback judged at every
+# check and going back a fixed span (control::sliding_rollback, at 2,001 disks and at the paper's
+# size). Prints the tables. About 80 minutes on 2 cores.
 #
 #   bash scripts/fall_study.sh [OUT]   (OUT: default out/fall_study)
 #
@@ -24,7 +25,7 @@ build=${BUILD:-build}
 [ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" --target paper_ucs sweep benchmark.fall_study -j"$jobs"
 
-mkdir -p "$out/hold" "$out/trials" "$out/scatter" "$out/softening" "$out/rows"
+mkdir -p "$out/hold" "$out/trials" "$out/scatter" "$out/softening" "$out/rows" "$out/sliding"
 # Exit status 3: some runs failed (a rollback that gives up is one of the results); go on.
 rc=0
 "$build/examples/sweep" --file benchmarks/data/fall_study/radial.json --jobs "$jobs" \
@@ -42,7 +43,9 @@ rc=0
 #    at its defaults on 2,001 disks and at the paper's size;
 #  - softening bonds (--bond_softening): the platen held, and the rollback at its defaults and
 #    with a lower speed limit;
-#  - the rollback on the mean and on the largest widening of 9 rows of edge gauges (--feedback).
+#  - the rollback on the mean and on the largest widening of 9 rows of edge gauges (--feedback);
+#  - the rollback judged every 50 steps, going back 1,000-4,000 steps (--sliding_lookback), with
+#    its trials and curves.
 runs=$(
   for s in 1 2; do
     for d in 0.25 0.5 1 2 4; do
@@ -78,6 +81,15 @@ runs=$(
   done
   for f in rows_mean rows_largest; do
     echo "rows/control-9457_seed-1_$f out --mode control --particles 9457 --seed 1 --feedback $f --loading_record_every 50"
+  done
+  # The rollback judged at every check (seed, disks, lookback, first lookback, tolerance).
+  for j in "1 2001 1000 1000 0.05" "1 2001 2000 2000 0.05" "1 2001 4000 4000 0.05" \
+    "1 2001 2000 200 0.05" "2 2001 1000 1000 0.05" "2 2001 2000 2000 0.05" \
+    "2 2001 4000 4000 0.05" "2 2001 2000 200 0.05" "1 9457 4000 4000 0.05" \
+    "2 9457 4000 4000 0.05" "1 2001 4000 4000 0.1" "2 2001 4000 4000 0.1" "1 2001 2000 2000 0.2" \
+    "2 2001 2000 2000 0.2" "1 2001 4000 4000 0.2" "2 2001 4000 4000 0.2"; do
+    set -- $j
+    echo "sliding/seed-$1_disks-$2_lookback-$3_first-$4_tol-$5 out --mode control --particles $2 --seed $1 --sliding_lookback $3 --sliding_first_lookback $4 --loading_tolerance $5 --loading_record_every 50 --trials {f}-trials.csv --curve {f}-curve.csv"
   done
   # The scattered specimen under the rollback with a lower speed limit and longer intervals
   # (seed, m, interval (0: the default rule), speed limit).
@@ -327,4 +339,64 @@ for size, seeds in (("", (1, 2)), ("-9457", (1,))):
             print(f"| {seed} | {disks} | {f} | {float(c['ucs_MPa']):.1f} | {c['fall_points']} "
                   f"| {c['fall_intervals']} | {c['fall_intervals_out_of_tolerance']} "
                   f"| {c['fall_max_drop_pct']} | {c['fall_max_rise_pct']} | {verdict} |")
+
+print("\n## The rollback judged every 50 steps, going back a fixed span (control::sliding_rollback), "
+      "recorded every 50 steps\n")
+print("| seed | disks | lookback (steps) | first lookback | tolerance | UCS (MPa) | points "
+      "| intervals | out of tolerance | max drop (% peak) | max rise (% peak) | retreat "
+      "| rejected trials | their steps | verdict |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+sl = os.path.join(out, "sliding")
+jobs = [(1, 2001, 1000, 1000, "0.05"), (1, 2001, 2000, 2000, "0.05"), (1, 2001, 4000, 4000, "0.05"),
+        (1, 2001, 2000, 200, "0.05"), (2, 2001, 1000, 1000, "0.05"), (2, 2001, 2000, 2000, "0.05"),
+        (2, 2001, 4000, 4000, "0.05"), (2, 2001, 2000, 200, "0.05"), (1, 9457, 4000, 4000, "0.05"),
+        (2, 9457, 4000, 4000, "0.05"), (1, 2001, 4000, 4000, "0.1"), (2, 2001, 4000, 4000, "0.1"),
+        (1, 2001, 2000, 2000, "0.2"), (2, 2001, 2000, 2000, "0.2"), (1, 2001, 4000, 4000, "0.2"),
+        (2, 2001, 4000, 4000, "0.2")]
+def stem_of(seed, disks, lb, first, tol):
+    return os.path.join(sl, f"seed-{seed}_disks-{disks}_lookback-{lb}_first-{first}_tol-{tol}")
+def disks_of(seed, disks):
+    return ("2001" if seed == 1 else "1988") if disks == 2001 else "9457 asked"
+for j in jobs:
+    c = kv_of(stem_of(*j) + ".out")
+    if c is None:
+        continue
+    seed, disks, lb, first, tol = j
+    verdict = "control failure" if c["control_failure"] == "1" else c["behaviour"]
+    print(f"| {seed} | {disks_of(seed, disks)} | {lb} | {first} | {tol} | {float(c['ucs_MPa']):.1f} "
+          f"| {c['fall_points']} | {c['fall_intervals']} | {c['fall_intervals_out_of_tolerance']} "
+          f"| {c['fall_max_drop_pct']} | {c['fall_max_rise_pct']} | {c['fall_retreat']} "
+          f"| {c['reruns']} | {c['rerun_steps']} | {verdict} |")
+
+# The last search that starts before the peak: the fastest rate whose trial ended behind the
+# target, the slowest whose trial ended ahead, their errors (over the tolerance's scale) and
+# cracks at the trial's end.
+print("\n| seed | disks | lookback | tolerance | search from (us before the peak) "
+      "| behind: rate (m/s), error, cracks | ahead: rate (m/s), error, cracks | rate gap (m/s) "
+      "| cracks at the peak |")
+print("|---|---|---|---|---|---|---|---|---|")
+for j in jobs:
+    seed, disks, lb, first, tol = j
+    stem = stem_of(*j)
+    if first != lb or not os.path.exists(stem + "-trials.csv") or not os.path.exists(stem + "-curve.csv"):
+        continue
+    curve = list(csv.DictReader(open(stem + "-curve.csv")))
+    ip = max(range(len(curve)), key=lambda i: float(curve[i]["axial_stress_MPa"]))
+    tp = float(curve[ip]["time_s"])
+    trials = list(csv.DictReader(open(stem + "-trials.csv")))
+    starts = sorted({float(r["start_time_s"]) for r in trials if float(r["start_time_s"]) <= tp})
+    if not starts:
+        continue
+    rows = [r for r in trials if float(r["start_time_s"]) == starts[-1]]
+    behind = [r for r in rows if float(r["error_over_scale"]) < 0]
+    ahead = [r for r in rows if float(r["error_over_scale"]) > 0]
+    if not behind or not ahead:
+        continue
+    b = max(behind, key=lambda r: float(r["platen_velocity_m_s"]))
+    a = min(ahead, key=lambda r: float(r["platen_velocity_m_s"]))
+    vb, va = float(b["platen_velocity_m_s"]), float(a["platen_velocity_m_s"])
+    print(f"| {seed} | {disks_of(seed, disks)} | {lb} | {tol} | {(tp - starts[-1]) * 1e6:.0f} "
+          f"| {vb:.4f}, {float(b['error_over_scale']):+.3f}, {b['cracks']} "
+          f"| {va:.4f}, {float(a['error_over_scale']):+.3f}, {a['cracks']} "
+          f"| {va - vb:.2g} | {curve[ip]['cracks']} |")
 EOF

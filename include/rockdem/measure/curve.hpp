@@ -52,10 +52,13 @@ inline const char* to_string(behaviour b) {
 /// (lab::rig::interval_log; control::rollback logs every interval it accepts).
 struct control_interval {
   std::uint64_t end_step = 0;  ///< the step at the end of the interval
-  double error = 0;  ///< |feedback - target| at the end, relative to the controller's scale
+  /// |feedback - target| at the end, relative to the controller's scale (control::
+  /// sliding_rollback: the largest of the interval's checks)
+  double error = 0;
   /// 1 when the interval was accepted out of tolerance (the best trial of the shortest interval,
-  /// control::rollback::accept_best), else 0. An integer, not a bool: the log is written to
-  /// checkpoints as raw bytes, and a bool would leave padding bytes in it.
+  /// control::rollback::accept_best; a check out of it, control::sliding_rollback), else 0. An
+  /// integer, not a bool: the log is written to checkpoints as raw bytes, and a bool would leave
+  /// padding bytes in it.
   std::uint64_t out_of_tolerance = 0;
 };
 
