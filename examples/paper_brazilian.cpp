@@ -71,7 +71,8 @@ io::options make_options(parameters& p) {
               "variant)")
       .real("bond_shear_friction", p.bond_shear_friction, 0, 10,
             "mu of a Coulomb shear strength tau_c + mu max(sigma, 0), sigma compressive "
-            "(bond::timoshenko_beam_coulomb, a variant); 0: the paper's tau_c");
+            "(bond::timoshenko_beam_coulomb, a variant; over --bond_tension's tension, paper or "
+            "fibre); 0: the paper's tau_c");
   return o;
 }
 
@@ -224,12 +225,16 @@ laws<model<Bond>> with_bond(const laws<paper_model>& paper, const Bond& b) {
 int run(parameters& p) {
   const laws<paper_model> paper = p.model.make_laws();
   if (p.bond_shear_friction > 0) {
-    if (p.bond_tension != "paper")
-      throw parameter_error("bond_shear_friction > 0 takes bond_tension paper");
-    bond::timoshenko_beam_coulomb coulomb;
-    static_cast<bond::timoshenko_beam&>(coulomb) = paper.bond;
-    coulomb.shear_friction = p.bond_shear_friction;
-    return run_with(p, with_bond(paper, coulomb));
+    if (p.bond_tension == "paper") {
+      bond::timoshenko_beam_coulomb<> coulomb;
+      static_cast<bond::timoshenko_beam&>(coulomb) = paper.bond;
+      coulomb.shear_friction = p.bond_shear_friction;
+      return run_with(p, with_bond(paper, coulomb));
+    }
+    bond::timoshenko_beam_coulomb<bond::timoshenko_beam_fibre> both;
+    static_cast<bond::timoshenko_beam&>(both) = paper.bond;
+    both.shear_friction = p.bond_shear_friction;
+    return run_with(p, with_bond(paper, both));
   }
   if (p.bond_tension == "paper") return run_with(p, paper);
   bond::timoshenko_beam_fibre fibre;

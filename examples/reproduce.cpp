@@ -964,7 +964,11 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "no rollback run is followed; holding the mean or the largest widening of 9 rows of "
              "edge gauges over the height (`--feedback rows_mean|rows_largest`) instead of the "
              "mid-height gauge, the fall holds at most one interval on 2,001 disks and comes in "
-             "bursts at the paper's size");
+             "bursts at the paper's size; judged at every 50-step check and going back "
+             "1,000-4,000 steps on a miss (`--sliding_lookback`), no rate keeps the gauge within "
+             "5% at the peak: 2e-5 to 6e-3 m/s more breaks 8-103 more bonds and moves the error "
+             "from 0.05 behind its target to 0.05-0.09 ahead, a step as wide as the band, and "
+             "at 10% and 20% tolerance the step widens with the band");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();
@@ -994,7 +998,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "in compression and 104 within 0.1 D of a platen; with the bending stress in the "
              "tensile criterion (`--bond_tension fibre`) ratios 10-2 give 0.21-0.25 sigma_c and "
              "ratio 1 0.14; with a Coulomb shear strength (`--bond_shear_friction 0.5`) ratio 1 "
-             "gives 0.28-0.29 sigma_c (seeds 1, 2) against 0.42-0.43 at ratio 10");
+             "gives 0.28-0.29 sigma_c (seeds 1, 2) against 0.42-0.43 at ratio 10; with both, "
+             "ratios 10-2 give 0.21-0.25 sigma_c and ratio 1 0.17-0.21, with 6-9 shear "
+             "cracks before the peak");
   }
   diff_row("radial control: post-peak crack energy in the best band", "no band",
            f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",

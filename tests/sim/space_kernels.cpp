@@ -130,7 +130,7 @@ TEST_CASE("the Jacobian-form bond kernel follows the fused kernel through breaka
     compare_compressions<rockdem::model<rockdem::bond::timoshenko_beam_fibre>>();
   }
   SUBCASE("the paper's bond with a Coulomb shear strength (its lanes a superset)") {
-    compare_compressions<rockdem::model<rockdem::bond::timoshenko_beam_coulomb>>();
+    compare_compressions<rockdem::model<rockdem::bond::timoshenko_beam_coulomb<>>>();
   }
 }
 

@@ -174,6 +174,12 @@ struct timoshenko_beam {
     return {fn, s.fs, s.m};
   }
 
+  /// @brief Criterion 1 alone, as a force: F_n <= -sigma_c D (a law that keeps this tension and
+  /// changes the shear criterion reads it: bond::timoshenko_beam_coulomb).
+  bool tension_fails(const state_type& s, const force& f) const {
+    return f.fn <= -tensile_strength * s.diameter;
+  }
+
   /// @brief True when the bond breaks (section 2.2), compared as forces (sigma_c D, tau_c D) so
   /// that the intact case costs no division.
   bool fails(const state_type& s, const force& f) const {

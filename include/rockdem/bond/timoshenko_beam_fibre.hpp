@@ -43,6 +43,11 @@ struct timoshenko_beam_fibre : timoshenko_beam {
     breaks_fibre(double{s.diameter}, f.fn, f.fs, f.m, broke);
     return broke;
   }
+  /// @brief The fibre's tension alone: F_n D - 6 |M| <= -sigma_c D^2.
+  bool tension_fails(const state_type& s, const force& f) const {
+    const double D = s.diameter;
+    return f.fn * D - 6.0 * std::abs(f.m) <= -tensile_strength * D * D;
+  }
 
   /// @brief The crack where the fibre reaches sigma_c or the shear stress tau_c; sigma is the
   /// fibre's, the criterion tension where the fibre's test holds, the mode by criteria 1-3.
@@ -53,9 +58,7 @@ struct timoshenko_beam_fibre : timoshenko_beam {
     crack c;
     c.sigma = f.fn / D - 6.0 * std::abs(f.m) / (D * D);
     c.tau = f.fs / D;
-    c.criterion = (f.fn * D - 6.0 * std::abs(f.m) <= -tensile_strength * D * D)
-                      ? break_criterion::tension
-                      : break_criterion::shear;
+    c.criterion = tension_fails(s, f) ? break_criterion::tension : break_criterion::shear;
     c.mode = classify(c.sigma, c.tau);
     c.energy = ae_energy(f.fn, f.fs, normal_stiffness(s), shear_stiffness(s));
     return c;
