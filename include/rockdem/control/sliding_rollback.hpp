@@ -19,6 +19,7 @@
 #include <deque>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -128,7 +129,7 @@ struct sliding_rollback {
     book_ = bookkeeping{};
     book_.y_mark = y0;
     book_.travel_mark = r.platen_displacement(s);
-    window_ = std::deque<entry_of<Sim>>{keep(s, r)};
+    window_ = window_of<Sim>{keep(s, r)};
     r.set_platen_velocity(s, velocity);
   }
 
@@ -147,7 +148,7 @@ struct sliding_rollback {
         commit(s, r, e);
         continue;
       }
-      if (s.st.step - window(s).front().st.step < lookback) {
+      if (s.st.step - window(s).front()->st.step < lookback) {
         // Too soon after the start of the window (an accepted miss, or the first check judged)
         // to go back `lookback` steps: accepted out of tolerance, as a failed search.
         accept_miss(s.st.time);
@@ -182,27 +183,31 @@ private:
 
   std::uint64_t step0_ = 0;
   bookkeeping book_;
-  /// The window of accepted checks, oldest first: a std::deque<entry_of<Sim>>, made by start()
-  /// (the controller is a template on its feedback only, as control::rollback).
+  template <class Sim>
+  using entry_of = entry<std::decay_t<decltype(snapshot(std::declval<const Sim&>()))>>;
+  /// Accepted checks, oldest first. Each is kept once and shared: a search's trials start from
+  /// the same checks, and the window of each trial is a prefix of the one before the search.
+  template <class Sim>
+  using window_of = std::deque<std::shared_ptr<const entry_of<Sim>>>;
+  /// The window: a window_of<Sim>, made by start() (the controller is a template on its
+  /// feedback only, as control::rollback).
   std::any window_;
 
   template <class Sim>
-  using entry_of = entry<std::decay_t<decltype(snapshot(std::declval<const Sim&>()))>>;
-  template <class Sim>
-  std::deque<entry_of<Sim>>& window(const Sim&) {
-    return *std::any_cast<std::deque<entry_of<Sim>>>(&window_);
+  window_of<Sim>& window(const Sim&) {
+    return *std::any_cast<window_of<Sim>>(&window_);
   }
 
   template <class Sim, class Rig>
-  entry_of<Sim> keep(const Sim& s, const Rig& r) const {
-    entry_of<Sim> x;
-    x.st = snapshot(s);
-    x.points = r.curve.size();
-    x.logged = log_size(r);
-    x.intervals = r.intervals;
-    x.velocity = velocity;
-    x.travel = r.platen_displacement(s);
-    x.book = book_;
+  std::shared_ptr<const entry_of<Sim>> keep(const Sim& s, const Rig& r) const {
+    auto x = std::make_shared<entry_of<Sim>>();
+    x->st = snapshot(s);
+    x->points = r.curve.size();
+    x->logged = log_size(r);
+    x->intervals = r.intervals;
+    x->velocity = velocity;
+    x->travel = r.platen_displacement(s);
+    x->book = book_;
     return x;
   }
 
@@ -275,7 +280,7 @@ private:
     auto& w = window(s);
     w.push_back(keep(s, r));
     // The oldest check kept: `lookback` steps before the next check.
-    while (w.size() > 1 && s.st.step + check_every - w.front().st.step > lookback) w.pop_front();
+    while (w.size() > 1 && s.st.step + check_every - w.front()->st.step > lookback) w.pop_front();
   }
 
   /// The next interval's rate, from the accepted intervals' response (control::rollback's first
@@ -341,7 +346,7 @@ private:
   /// does, go back twice as far, up to the window's oldest check (`lookback` steps).
   template <class Sim, class Rig>
   void search(Sim& s, Rig& r, std::uint64_t missed, double e_missed) {
-    const auto w = window(s);  // the accepted checks before the miss, oldest first
+    const auto w = window(s);  // the accepted checks before the miss, oldest first (shared)
     const double travel_missed = r.platen_displacement(s);
     const double scale_missed =
         std::max(std::abs(target(s.st.time)), rate * static_cast<double>(interval) * s.dt);
@@ -353,8 +358,8 @@ private:
     for (std::uint64_t back = std::min(first_lookback, lookback);; back *= 2) {
       // The latest accepted check at least `back` steps before the miss (the oldest if none).
       std::size_t k = w.size() - 1;
-      while (k > 0 && missed - w[k].st.step < back) --k;
-      const auto& from = w[k];
+      while (k > 0 && missed - w[k]->st.step < back) --k;
+      const auto& from = *w[k];
       const double span = static_cast<double>(missed - from.st.step) * s.dt;
       // The rate that the failed path ran at on average, and a first correction from the
       // response.
@@ -379,7 +384,7 @@ private:
         // one nearest to it where it left.
         const std::uint64_t reached = from.st.step + passed * check_every;
         const std::uint64_t best_reached =
-            have_best ? w[best_from].st.step + best_passed * check_every : 0;
+            have_best ? w[best_from]->st.step + best_passed * check_every : 0;
         if (!have_best || reached > best_reached ||
             (reached == best_reached && std::abs(e) < std::abs(best_e)))
           best_from = k, best_v = v, best_passed = passed, best_e = e, have_best = true;
@@ -400,10 +405,10 @@ private:
       }
       if (k == 0) break;
     }
-    const auto& from = w[best_from];
+    const auto& from = *w[best_from];
     go_back(s, r, from);
     window(s).assign(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(best_from) + 1);
-    accept_miss(static_cast<double>(missed - step0_) * s.dt + t0, missed - w.front().st.step);
+    accept_miss(static_cast<double>(missed - step0_) * s.dt + t0, missed - w.front()->st.step);
     // The trial that ran the furthest within the tolerance, again (the state was restored
     // exactly), accepted out of tolerance from its first check outside it until the feedback is
     // back within it.
