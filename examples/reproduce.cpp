@@ -1000,7 +1000,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "ratio 1 0.14; with a Coulomb shear strength (`--bond_shear_friction 0.5`) ratio 1 "
              "gives 0.28-0.29 sigma_c (seeds 1, 2) against 0.42-0.43 at ratio 10; with both, "
              "ratios 10-2 give 0.21-0.25 sigma_c and ratio 1 0.17-0.21, with 6-9 shear "
-             "cracks before the peak");
+             "cracks before the peak; with both at mu 1, over seeds 1-5, 0.237-0.251 sigma_c at "
+             "every ratio and x5.13 from ratio 10 to 1 (the paper's x5.06), 6-12% below the "
+             "paper's strengths: Table 4's shape needs both changes to section 2.2's criteria");
   }
   diff_row("radial control: post-peak crack energy in the best band", "no band",
            f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",
