@@ -39,9 +39,14 @@
 // the feedback every --sliding_check_every steps instead of at each interval's end and, on a
 // miss, goes back --sliding_first_lookback steps (doubled up to N where no rate passes) to search
 // one rate from there (control::sliding_rollback, with paper_ucs's settings otherwise): whether
-// the paper's every-step check with a shorter way back follows the fall.
+// the paper's every-step check with a shorter way back follows the fall. --bond_tension fibre and
+// --bond_shear_friction MU put the Brazilian test's bond variants (bond::timoshenko_beam_fibre,
+// bond::timoshenko_beam_coulomb) on the specimen, and --mode axial runs the axial pass alone and
+// prints its UCS, E and nu: what those criteria do to the compression test.
 
 #include <rockdem/bond/linear_softening.hpp>
+#include <rockdem/bond/timoshenko_beam_coulomb.hpp>
+#include <rockdem/bond/timoshenko_beam_fibre.hpp>
 #include <rockdem/bond/weibull_strength.hpp>
 #include <rockdem/control/sliding_rollback.hpp>
 #include <rockdem/damping/local_cundall.hpp>
@@ -80,7 +85,9 @@ struct parameters {
   double bond_strength_weibull = 0;  // Weibull modulus of the strength scatter; 0: none
   std::int64_t bond_strength_seed = 0;
   double bond_softening = 0;  // softening ratio of the bonds (bond::linear_softening); 0: brittle
-  std::string trials;         // --mode control: the rollback's trials to this CSV file (empty: not)
+  std::string bond_tension = "paper";  // or "fibre": bond::timoshenko_beam_fibre's tension
+  double bond_shear_friction = 0;      // > 0: bond::timoshenko_beam_coulomb over that tension
+  std::string trials;  // --mode control: the rollback's trials to this CSV file (empty: not)
   std::int64_t gauge_min_bonds = 0;  // gauges on the nearest disks with this many bonds (0: any)
   std::string feedback = "gauge";    // --mode control: gauge, rows_mean or rows_largest
   std::int64_t feedback_rows = 9;
@@ -96,7 +103,8 @@ io::options make_options(parameters& p) {
                 "below --hold_fraction x the peak on the way down (found by a first run to 50% of "
                 "the peak), then the top platen held still until the stress is below "
                 "--end_fraction x the peak. --mode control: one run of the radial control "
-                "(rollback) and its fall as measure::classify reads it.");
+                "(rollback) and its fall as measure::classify reads it. --mode axial: the axial "
+                "run alone, its UCS, E and nu.");
   p.model.add_to(o);
   o.real("platen_velocity", p.platen_velocity, 0, 100, "axial control platen speed, m/s", true)
       .real("hold_fraction", p.hold_fraction, 0, 1,
@@ -126,6 +134,12 @@ io::options make_options(parameters& p) {
             "softening ratio R of the bonds: past its strength a bond's load falls linearly to "
             "zero over R times the deformation at the strength, and it breaks there "
             "(bond::linear_softening); 0: the paper's brittle bonds")
+      .choice("bond_tension", p.bond_tension, {"paper", "fibre"},
+              "the bonds' tensile stress: paper, eq 13's F_n / D; fibre, the beam's extreme fibre "
+              "F_n / D - 6 |M| / D^2 (bond::timoshenko_beam_fibre, a variant)")
+      .real("bond_shear_friction", p.bond_shear_friction, 0, 10,
+            "mu of a Coulomb shear strength tau_c + mu max(sigma, 0), sigma compressive, over "
+            "--bond_tension's tension (bond::timoshenko_beam_coulomb, a variant); 0: tau_c")
       .integer("gauge_min_bonds", p.gauge_min_bonds, 0, 12,
                "place each gauge on the nearest disk with at least this many bonds (0: the "
                "nearest disk, as the paper; measure::well_bonded)")
@@ -152,10 +166,11 @@ io::options make_options(parameters& p) {
             "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
             "trial, platen_velocity_m_s, error_over_scale, axial_stress_MPa, cracks at the "
             "trial's end; optional)")
-      .choice("mode", p.mode, {"hold", "control", "switch"},
+      .choice("mode", p.mode, {"hold", "control", "switch", "axial"},
               "hold: the platen held still after the peak; control: one paper_ucs run with "
               "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it; "
-              "switch: the control --switch_to from the hold on");
+              "switch: the control --switch_to from the hold on; axial: the axial run alone, "
+              "its UCS, E and nu (section 3.1's secants)");
   o.choice("switch_to", p.switch_to, {"radial", "ae"},
            "--mode switch: radial (the rollback, --loading_* options) or ae (the AE-energy servo "
            "of paper_ucs --control ae at --loading_ae_rate)");
@@ -319,6 +334,20 @@ int run_model(const parameters& p, const laws<M>& law) {
   const auto& c1 = first.rig.curve;
   const std::size_t ip = measure::peak_index(c1);
   const double peak = c1[ip].axial_stress;
+  if (p.mode == "axial") {
+    const lab::ucs_results res = lab::analyse(c1);
+    const double E = res.elastic ? res.elastic->youngs_modulus : NAN;
+    const double nu = res.elastic ? res.elastic->poissons_ratio : NAN;
+    std::printf(
+        "particles=%zu seed=%lld bond_tension=%s bond_shear_friction=%g ucs_MPa=%.3f E_GPa=%.3f "
+        "nu=%.4f tensile_cracks_at_peak=%llu shear_cracks_at_peak=%llu steps=%llu\n",
+        first.sim.st.particles.size(), static_cast<long long>(p.model.seed), p.bond_tension.c_str(),
+        p.bond_shear_friction, peak / 1e6, E / 1e9, nu,
+        static_cast<unsigned long long>(c1[ip].tensile_cracks),
+        static_cast<unsigned long long>(c1[ip].shear_cracks),
+        static_cast<unsigned long long>(first.sim.st.step));
+    return 0;
+  }
   std::size_t ih = ip + 1;
   while (ih < c1.size() && !(c1[ih].axial_stress < p.hold_fraction * peak)) ++ih;
   if (ih == c1.size()) throw std::runtime_error("the axial run never fell below hold_fraction");
@@ -451,6 +480,27 @@ int run_with_bond(const parameters& p, const Bond& bond) {
 
 int run(const parameters& p) {
   const bond::timoshenko_beam paper = p.model.make_laws().bond;
+  if (p.bond_tension != "paper" || p.bond_shear_friction > 0) {
+    if (p.bond_softening > 0 || p.bond_strength_weibull > 0)
+      throw parameter_error(
+          "bond_tension fibre or bond_shear_friction > 0: not with bond_softening or "
+          "bond_strength_weibull");
+    if (p.bond_shear_friction == 0) {
+      bond::timoshenko_beam_fibre fibre;
+      static_cast<bond::timoshenko_beam&>(fibre) = paper;
+      return run_with_bond(p, fibre);
+    }
+    if (p.bond_tension == "paper") {
+      bond::timoshenko_beam_coulomb<> coulomb;
+      static_cast<bond::timoshenko_beam&>(coulomb) = paper;
+      coulomb.shear_friction = p.bond_shear_friction;
+      return run_with_bond(p, coulomb);
+    }
+    bond::timoshenko_beam_coulomb<bond::timoshenko_beam_fibre> both;
+    static_cast<bond::timoshenko_beam&>(both) = paper;
+    both.shear_friction = p.bond_shear_friction;
+    return run_with_bond(p, both);
+  }
   if (p.bond_softening > 0) {
     if (p.bond_strength_weibull > 0)
       throw parameter_error("bond_softening and bond_strength_weibull: give one of the two");

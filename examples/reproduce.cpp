@@ -1002,7 +1002,9 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "ratios 10-2 give 0.21-0.25 sigma_c and ratio 1 0.17-0.21, with 6-9 shear "
              "cracks before the peak; with both at mu 1, over seeds 1-5, 0.237-0.251 sigma_c at "
              "every ratio and x5.13 from ratio 10 to 1 (the paper's x5.06), 6-12% below the "
-             "paper's strengths: Table 4's shape needs both changes to section 2.2's criteria");
+             "paper's strengths, but the same laws give a UCS of 56-70 MPa at ratio 10 and "
+             "287-304 MPa at ratio 1 (`fall_study --mode axial`, 2,000 disks) where the paper's "
+             "cases all have 195 MPa");
   }
   diff_row("radial control: post-peak crack energy in the best band", "no band",
            f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",
