@@ -44,9 +44,8 @@
 // bond::timoshenko_beam_coulomb) on the specimen, and --mode axial runs the axial pass alone and
 // prints its UCS, E and nu: what those criteria do to the compression test.
 
+#include <rockdem/bond/criteria.hpp>
 #include <rockdem/bond/linear_softening.hpp>
-#include <rockdem/bond/timoshenko_beam_coulomb.hpp>
-#include <rockdem/bond/timoshenko_beam_fibre.hpp>
 #include <rockdem/bond/weibull_strength.hpp>
 #include <rockdem/control/sliding_rollback.hpp>
 #include <rockdem/damping/local_cundall.hpp>
@@ -485,21 +484,8 @@ int run(const parameters& p) {
       throw parameter_error(
           "bond_tension fibre or bond_shear_friction > 0: not with bond_softening or "
           "bond_strength_weibull");
-    if (p.bond_shear_friction == 0) {
-      bond::timoshenko_beam_fibre fibre;
-      static_cast<bond::timoshenko_beam&>(fibre) = paper;
-      return run_with_bond(p, fibre);
-    }
-    if (p.bond_tension == "paper") {
-      bond::timoshenko_beam_coulomb<> coulomb;
-      static_cast<bond::timoshenko_beam&>(coulomb) = paper;
-      coulomb.shear_friction = p.bond_shear_friction;
-      return run_with_bond(p, coulomb);
-    }
-    bond::timoshenko_beam_coulomb<bond::timoshenko_beam_fibre> both;
-    static_cast<bond::timoshenko_beam&>(both) = paper;
-    both.shear_friction = p.bond_shear_friction;
-    return run_with_bond(p, both);
+    return bond::with_criteria(paper, p.bond_tension == "fibre", p.bond_shear_friction,
+                               [&](const auto& b) { return run_with_bond(p, b); });
   }
   if (p.bond_softening > 0) {
     if (p.bond_strength_weibull > 0)

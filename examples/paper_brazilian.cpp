@@ -5,8 +5,7 @@
 // 15.51 MPa). Outputs go to --out DIR: curve.csv, cracks.csv, summary.json, crack_map.svg and
 // force_displacement.svg. Run with --help for every parameter.
 
-#include <rockdem/bond/timoshenko_beam_coulomb.hpp>
-#include <rockdem/bond/timoshenko_beam_fibre.hpp>
+#include <rockdem/bond/criteria.hpp>
 #include <rockdem/control/axial_strain.hpp>
 #include <rockdem/io/atomic_file.hpp>
 #include <rockdem/io/csv.hpp>
@@ -224,22 +223,8 @@ laws<model<Bond>> with_bond(const laws<paper_model>& paper, const Bond& b) {
 
 int run(parameters& p) {
   const laws<paper_model> paper = p.model.make_laws();
-  if (p.bond_shear_friction > 0) {
-    if (p.bond_tension == "paper") {
-      bond::timoshenko_beam_coulomb<> coulomb;
-      static_cast<bond::timoshenko_beam&>(coulomb) = paper.bond;
-      coulomb.shear_friction = p.bond_shear_friction;
-      return run_with(p, with_bond(paper, coulomb));
-    }
-    bond::timoshenko_beam_coulomb<bond::timoshenko_beam_fibre> both;
-    static_cast<bond::timoshenko_beam&>(both) = paper.bond;
-    both.shear_friction = p.bond_shear_friction;
-    return run_with(p, with_bond(paper, both));
-  }
-  if (p.bond_tension == "paper") return run_with(p, paper);
-  bond::timoshenko_beam_fibre fibre;
-  static_cast<bond::timoshenko_beam&>(fibre) = paper.bond;
-  return run_with(p, with_bond(paper, fibre));
+  return bond::with_criteria(paper.bond, p.bond_tension == "fibre", p.bond_shear_friction,
+                             [&](const auto& b) { return run_with(p, with_bond(paper, b)); });
 }
 
 }  // namespace
