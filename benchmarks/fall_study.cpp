@@ -42,7 +42,13 @@
 // the paper's every-step check with a shorter way back follows the fall. --bond_tension fibre and
 // --bond_shear_friction MU put the Brazilian test's bond variants (bond::timoshenko_beam_fibre,
 // bond::timoshenko_beam_coulomb) on the specimen, and --mode axial runs the axial pass alone and
-// prints its UCS, E and nu: what those criteria do to the compression test.
+// prints its UCS, E and nu: what those criteria do to the compression test. --mode control
+// --feedback okubo puts Okubo's axial strain - alpha stress / E (control::okubo) on the paper's
+// rollback in place of the radial strain: whether a feedback that falls back when the platen
+// unloads lets the rollback follow the fall. --loading_fall_interval N and
+// --loading_fall_rate_factor F change the rollback's interval and its target's rate once the
+// stress has fallen below --loading_fall_fraction x its running peak (a slower rate after the
+// peak, as laboratories do).
 
 #include <rockdem/bond/criteria.hpp>
 #include <rockdem/bond/linear_softening.hpp>
@@ -88,12 +94,16 @@ struct parameters {
   double bond_shear_friction = 0;      // > 0: bond::timoshenko_beam_coulomb over that tension
   std::string trials;  // --mode control: the rollback's trials to this CSV file (empty: not)
   std::int64_t gauge_min_bonds = 0;  // gauges on the nearest disks with this many bonds (0: any)
-  std::string feedback = "gauge";    // --mode control: gauge, rows_mean or rows_largest
+  std::string feedback = "gauge";    // --mode control: gauge, rows_mean, rows_largest or okubo
   std::int64_t feedback_rows = 9;
   std::int64_t sliding_lookback = 0;  // --mode control: control::sliding_rollback's; 0: rollback
   std::int64_t sliding_check_every = 50;
   std::int64_t sliding_first_lookback = 200;
   std::int64_t sliding_max_reruns = 12;
+  std::int64_t fall_interval = 0;  // --mode control: the rollback's interval from the fall on
+  double fall_fraction = 0.97;     // the fall: the stress below this x its running peak
+  double fall_min_peak_MPa = 50;   // ... once that peak is above this
+  double fall_rate_factor = 1;     // --mode control: the target's rate x this from the fall on
 };
 
 io::options make_options(parameters& p) {
@@ -142,11 +152,13 @@ io::options make_options(parameters& p) {
       .integer("gauge_min_bonds", p.gauge_min_bonds, 0, 12,
                "place each gauge on the nearest disk with at least this many bonds (0: the "
                "nearest disk, as the paper; measure::well_bonded)")
-      .choice("feedback", p.feedback, {"gauge", "rows_mean", "rows_largest"},
+      .choice("feedback", p.feedback, {"gauge", "rows_mean", "rows_largest", "okubo"},
               "--mode control: what the rollback holds on its ramp: gauge, the paper's radial "
               "gauge at mid-height; rows_mean / rows_largest, the mean / the largest widening of "
               "--feedback_rows radial gauges between the edge particles spread over the height "
-              "(control::lateral_rows, a variant)")
+              "(control::lateral_rows, a variant); okubo, Okubo's axial strain - alpha stress / E "
+              "(E = 100 GPa, alpha --loading_okubo_alpha; control::okubo, a variant) at "
+              "(1 - alpha) --loading_radial_strain_rate / 0.3")
       .integer("feedback_rows", p.feedback_rows, 1, 1000,
                "--feedback rows_*: the number of rows of edge gauges over the height")
       .integer("sliding_lookback", p.sliding_lookback, 0, 100'000'000,
@@ -161,6 +173,23 @@ io::options make_options(parameters& p) {
                "--sliding_lookback, where no rate passes)")
       .integer("sliding_max_reruns", p.sliding_max_reruns, 1, 1000,
                "--sliding_lookback: trials per lookback")
+      .integer("loading_fall_interval", p.fall_interval, 0, 100'000'000,
+               "--mode control (the rollback): steps between rate revisions once a recorded "
+               "stress is below --loading_fall_fraction x the highest before it (0: the interval "
+               "throughout); the start, where the target and its tolerance are small against the "
+               "ringing of the feedback, keeps the longer interval")
+      .real("loading_fall_fraction", p.fall_fraction, 0, 1,
+            "--loading_fall_interval: the stress, as a fraction of its running peak, below which "
+            "the shorter interval applies",
+            true)
+      .real("loading_fall_rate_factor", p.fall_rate_factor, 0, 1,
+            "--mode control (the rollback): from the same point on (--loading_fall_fraction), "
+            "the target's rate times this (a slower rate after the peak, as laboratories do; the "
+            "target goes on from where it stands)",
+            true)
+      .real("loading_fall_min_peak_MPa", p.fall_min_peak_MPa, 0, 1e6,
+            "--loading_fall_interval: the running peak must be above this for a fall to count "
+            "(the stress rings below its running peak at the start)")
       .text("trials", p.trials,
             "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
             "trial, platen_velocity_m_s, error_over_scale, axial_stress_MPa, cracks at the "
@@ -184,6 +213,15 @@ io::options make_options(parameters& p) {
             "--mode control: advance limit, m/s (0: paper_ucs's rule)")
       .integer("loading_record_every", p.loading.record_every, 1, 100'000'000,
                "--mode control: steps between curve points")
+      .real("loading_response_memory", p.loading.response_memory, 0, 0.99,
+            "--mode control: weight of the earlier intervals in the response that sets each "
+            "interval's first platen rate (0: the latest interval alone)")
+      .real("loading_correction", p.loading.correction, 0, 1,
+            "--mode control: share of a lag at an interval's start that its trials make up (1: "
+            "all of it)",
+            true)
+      .real("loading_okubo_alpha", p.loading.okubo_alpha, 0, 1,
+            "--feedback okubo: alpha of the feedback axial strain - alpha stress / E", false)
       .real("loading_ae_rate", p.loading.ae_rate, 0, 1e6,
             "--mode switch --switch_to ae: target AE energy rate, J/m/s", true);
   return o;
@@ -249,8 +287,29 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
     };
   std::string failure;
   lab::stop_reason why = lab::stop_reason::max_steps;
+  // --loading_fall_interval, --loading_fall_rate_factor: from the first recorded stress below
+  // fall_fraction x the running peak on, the rollback revises its rate at the shorter interval
+  // and its target rises at the lower rate, going on from where it stands.
+  double peak = 0;
+  std::size_t seen = 0;
+  bool falling = false, slowed = false;
+  const auto shorten = [&](const auto& sim, const auto& rig) {
+    for (; !falling && seen < rig.curve.size(); ++seen) {
+      const double sigma = rig.curve[seen].axial_stress;
+      falling = peak > p.fall_min_peak_MPa * 1e6 && sigma < p.fall_fraction * peak;
+      peak = std::max(peak, sigma);
+    }
+    if (!falling || slowed) return;
+    slowed = true;
+    if (p.fall_interval != 0) c.interval = static_cast<std::uint64_t>(p.fall_interval);
+    if (p.fall_rate_factor != 1) {
+      c.y0 = c.target(sim.st.time);
+      c.t0 = sim.st.time;
+      c.rate *= p.fall_rate_factor;
+    }
+  };
   try {
-    why = lab::run_compression(t, c, stop_of(p.loading), [](const auto&, const auto&) {});
+    why = lab::run_compression(t, c, stop_of(p.loading), shorten);
   } catch (const control::control_error& e) {
     failure = e.what();
   }
@@ -260,17 +319,18 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
   const auto& f = res.fall;
   std::printf(
       "seed=%lld damping=%s bond_strength_weibull=%g bond_softening=%g feedback=%s "
-      "sliding_lookback=%lld ucs_MPa=%.3f stop=%s control_failure=%d reruns=%llu "
-      "rerun_steps=%llu "
-      "behaviour=%s "
+      "sliding_lookback=%lld fall_interval=%lld particles=%zu steps=%llu ucs_MPa=%.3f stop=%s "
+      "control_failure=%d reruns=%llu rerun_steps=%llu behaviour=%s "
       "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
       "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
       static_cast<long long>(p.model.seed), p.damping.c_str(), p.bond_strength_weibull,
       p.bond_softening, p.feedback.c_str(), static_cast<long long>(p.sliding_lookback),
-      res.ucs / 1e6, failure.empty() ? lab::to_string(why) : "control_failure",
-      failure.empty() ? 0 : 1, static_cast<unsigned long long>(r.reruns),
-      static_cast<unsigned long long>(r.rerun_steps), measure::to_string(res.behaviour), f.points,
-      f.intervals, f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat);
+      static_cast<long long>(p.fall_interval), t.sim.st.particles.size(),
+      static_cast<unsigned long long>(t.sim.st.step), res.ucs / 1e6,
+      failure.empty() ? lab::to_string(why) : "control_failure", failure.empty() ? 0 : 1,
+      static_cast<unsigned long long>(r.reruns), static_cast<unsigned long long>(r.rerun_steps),
+      measure::to_string(res.behaviour), f.points, f.intervals, f.intervals_out_of_tolerance,
+      100 * f.max_drop, 100 * f.max_rise, f.retreat);
   if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
   return 0;
 }
@@ -281,6 +341,10 @@ template <class M, class Feedback>
 int run_control_as(const parameters& p, lab::compression_test<M>& t,
                    const control::rollback<Feedback>& c) {
   if (p.sliding_lookback == 0) return run_control_with(p, t, c);
+  if (p.fall_interval != 0 || p.fall_rate_factor != 1)
+    throw parameter_error(
+        "loading_fall_interval and loading_fall_rate_factor apply to the rollback "
+        "(sliding_lookback 0)");
   control::sliding_rollback<Feedback> s;
   s.feedback = c.feedback;
   s.rate = c.rate;
@@ -307,6 +371,19 @@ int run_control(const parameters& p, const laws<M>& law) {
   if (p.feedback == "gauge")
     return run_control_as(
         p, t, lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt));
+  if (p.feedback == "okubo") {
+    // Okubo's variable grows at (1 - alpha E_specimen / E) times the axial strain rate while the
+    // specimen is elastic (E_specimen near E = 100 GPa here) and, past the peak, with the
+    // inelastic strain alone; it falls back when the platen unloads the specimen elastically.
+    const double alpha = p.loading.okubo_alpha;
+    if (!(alpha < 1))
+      throw parameter_error("loading_okubo_alpha = " + std::to_string(alpha) +
+                            " with --feedback okubo; allowed range [0, 1)");
+    auto c = lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt,
+                                  control::okubo{alpha, 100e9});
+    c.rate = (1 - alpha) * p.loading.radial_strain_rate / 0.3;
+    return run_control_as(p, t, c);
+  }
   const lab::specimen_options so = p.model.make_specimen();
   control::lateral_rows rows;
   rows.rows = measure::place_edge_gauges(t.sim.st.particles.x, 0.0, 0.0, so.width, so.height,

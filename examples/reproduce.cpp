@@ -968,7 +968,12 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "1,000-4,000 steps on a miss (`--sliding_lookback`), no rate keeps the gauge within "
              "5% at the peak: 2e-5 to 6e-3 m/s more breaks 8-103 more bonds and moves the error "
              "from 0.05 behind its target to 0.05-0.09 ahead, a step as wide as the band, and "
-             "at 10% and 20% tolerance the step widens with the band");
+             "at 10% and 20% tolerance the step widens with the band; holding Okubo's axial "
+             "strain - 0.5 stress / E instead (`--feedback okubo`), the feedback stays within its "
+             "tolerance, but on 2,001 disks the stress falls in bursts and reloads by up to 25% of "
+             "the peak, and at the paper's size it falls smoothly (seed 1: no drop above 4.1% or "
+             "reload above 4.3%) within 2-3 intervals, the feedback changing by less than its "
+             "band over the fall");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();
