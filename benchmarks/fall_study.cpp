@@ -179,8 +179,8 @@ io::options make_options(parameters& p) {
                "throughout); the start, where the target and its tolerance are small against the "
                "ringing of the feedback, keeps the longer interval")
       .real("loading_fall_fraction", p.fall_fraction, 0, 1,
-            "--loading_fall_interval: the stress, as a fraction of its running peak, below which "
-            "the shorter interval applies",
+            "--loading_fall_interval, --loading_fall_rate_factor: the stress, as a fraction of its "
+            "running peak, below which the shorter interval and the slower target apply",
             true)
       .real("loading_fall_rate_factor", p.fall_rate_factor, 0, 1,
             "--mode control (the rollback): from the same point on (--loading_fall_fraction), "
@@ -188,7 +188,8 @@ io::options make_options(parameters& p) {
             "target goes on from where it stands)",
             true)
       .real("loading_fall_min_peak_MPa", p.fall_min_peak_MPa, 0, 1e6,
-            "--loading_fall_interval: the running peak must be above this for a fall to count "
+            "--loading_fall_interval, --loading_fall_rate_factor: the running peak must be above "
+            "this for a fall to count "
             "(the stress rings below its running peak at the start)")
       .text("trials", p.trials,
             "--mode control: write every trial of the rollback to this CSV file (start_time_s, "
@@ -221,7 +222,7 @@ io::options make_options(parameters& p) {
             "all of it)",
             true)
       .real("loading_okubo_alpha", p.loading.okubo_alpha, 0, 1,
-            "--feedback okubo: alpha of the feedback axial strain - alpha stress / E", false)
+            "--feedback okubo: alpha of the feedback axial strain - alpha stress / E")
       .real("loading_ae_rate", p.loading.ae_rate, 0, 1e6,
             "--mode switch --switch_to ae: target AE energy rate, J/m/s", true);
   return o;
@@ -293,7 +294,7 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
   double peak = 0;
   std::size_t seen = 0;
   bool falling = false, slowed = false;
-  const auto shorten = [&](const auto& sim, const auto& rig) {
+  const auto after_the_peak = [&](const auto& sim, const auto& rig) {
     for (; !falling && seen < rig.curve.size(); ++seen) {
       const double sigma = rig.curve[seen].axial_stress;
       falling = peak > p.fall_min_peak_MPa * 1e6 && sigma < p.fall_fraction * peak;
@@ -309,7 +310,7 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
     }
   };
   try {
-    why = lab::run_compression(t, c, stop_of(p.loading), shorten);
+    why = lab::run_compression(t, c, stop_of(p.loading), after_the_peak);
   } catch (const control::control_error& e) {
     failure = e.what();
   }
@@ -319,13 +320,14 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
   const auto& f = res.fall;
   std::printf(
       "seed=%lld damping=%s bond_strength_weibull=%g bond_softening=%g feedback=%s "
-      "sliding_lookback=%lld fall_interval=%lld particles=%zu steps=%llu ucs_MPa=%.3f stop=%s "
+      "sliding_lookback=%lld fall_interval=%lld fall_rate_factor=%g particles=%zu steps=%llu "
+      "ucs_MPa=%.3f stop=%s "
       "control_failure=%d reruns=%llu rerun_steps=%llu behaviour=%s "
       "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
       "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
       static_cast<long long>(p.model.seed), p.damping.c_str(), p.bond_strength_weibull,
       p.bond_softening, p.feedback.c_str(), static_cast<long long>(p.sliding_lookback),
-      static_cast<long long>(p.fall_interval), t.sim.st.particles.size(),
+      static_cast<long long>(p.fall_interval), p.fall_rate_factor, t.sim.st.particles.size(),
       static_cast<unsigned long long>(t.sim.st.step), res.ucs / 1e6,
       failure.empty() ? lab::to_string(why) : "control_failure", failure.empty() ? 0 : 1,
       static_cast<unsigned long long>(r.reruns), static_cast<unsigned long long>(r.rerun_steps),
