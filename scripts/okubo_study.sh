@@ -49,6 +49,10 @@ runs=$(cat <<'RUNS'
 2 9457 0.5 fall_rate-0.25 --loading_fall_rate_factor 0.25
 1 9457 0.5 fall_interval-500 --loading_fall_interval 500
 2 9457 0.5 fall_interval-500 --loading_fall_interval 500
+1 9457 0.5 dead-beat --loading_response_memory 0 --loading_correction 1
+2 9457 0.5 dead-beat --loading_response_memory 0 --loading_correction 1
+1 9457 0.65 defaults
+2 9457 0.65 defaults
 1 9457 0.8 defaults
 2 9457 0.8 defaults
 1 9457 0.9 defaults
