@@ -5,7 +5,8 @@
 # (seeds 1 and 2) and at the paper's size (9,457 disks asked), with the alpha, tolerance, rate,
 # interval, damping and strength scatter of each row, a point every 50 steps; prints the runs'
 # table and, for the paper-size runs, how much the variable changes over the fall against its
-# tolerance band. About 25 minutes on 2 cores.
+# tolerance band, and the same specimen with the platen held or backing off after the peak. About
+# 30 minutes on 2 cores.
 #
 #   bash scripts/okubo_study.sh [OUT]   (OUT: default out/okubo_study)
 #
@@ -63,6 +64,14 @@ echo "$runs" | while read -r seed disks alpha label flags; do
   f="$out/seed-${seed}_disks-${disks}_alpha-${alpha}_$label"
   [ -s "$f.out" ] && continue
   echo "$build/benchmarks/fall_study --mode control --feedback okubo --seed $seed --particles $disks --loading_okubo_alpha $alpha --loading_record_every 50 $flags --curve $f.csv --trials $f-trials.csv > $f.tmp && mv $f.tmp $f.out"
+done | xargs -P "$jobs" -I{} sh -c '{}'
+
+# For comparison, the same paper-size specimen (seed 1) under axial control at 0.05 m/s to the
+# first point after the peak below 97.5% of it, then the platen held still or backing off.
+for v in 0 -1 -10; do
+  f="$out/hold_seed-1_disks-9457_v-$v"
+  [ -s "$f.txt" ] && continue
+  echo "$build/benchmarks/fall_study --particles 9457 --seed 1 --hold_velocity $v --end_fraction 0.001 --max_hold_steps 8000 --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
 done | xargs -P "$jobs" -I{} sh -c '{}'
 
 python3 - "$out" "$runs" <<'EOF'
@@ -128,6 +137,20 @@ for seed, alpha, label, curve, ip, a, b, c in big:
     print(f"| {seed} | {alpha} | {label.replace('-', ' ')} | {(e[b] - e[a]) * 1e4:+.2f} "
           f"| {(s[b] - s[a]) * 1e4:+.2f} | {dy[0.5] * 1e4:+.2f} | {dy[0.8] * 1e4:+.2f} "
           f"| {dy[0.9] * 1e4:+.2f} | {band * 1e4:.2f} |")
+
+print("\n## At the paper's size, seed 1: the platen held still or backing off from 97.5% of the "
+      "peak after it (8,000 steps at most)\n")
+print("| platen from the hold (m/s) | peak (MPa) | held at (% peak) | steps from the last point "
+      "above 95% to below 75% | 50% | end (% peak, steps) | cracks at the hold | at the end |")
+print("|---|---|---|---|---|---|---|---|")
+for v in ("0", "-1", "-10"):
+    h = kv_of(os.path.join(out, f"hold_seed-1_disks-9457_v-{v}.txt"))
+    if h is None:
+        continue
+    reach = lambda k: "not reached" if h[k] == "-1" else h[k]
+    print(f"| {v} | {float(h['peak_MPa']):.1f} | {h['hold_stress_pct']} | {reach('to_75_steps')} "
+          f"| {reach('to_50_steps')} | {h['end_stress_pct']}, {h['hold_steps_run']} "
+          f"| {h['cracks_at_hold']} | {h['cracks_at_end']} |")
 
 # Every trial of each interval from the one that holds the peak to the end, for the paper-size runs
 # at alpha 0.5 with the default and the 1% tolerance: how the stress at an interval's end answers
