@@ -51,6 +51,8 @@ runs=$(cat <<'RUNS'
 1 9457 0.5 fall_interval-500 --loading_fall_interval 500
 2 9457 0.5 fall_interval-500 --loading_fall_interval 500
 1 9457 0.5 dead-beat --loading_response_memory 0 --loading_correction 1
+1 9457 0.5 max_velocity-0.3 --loading_max_velocity 0.3
+1 9457 0.5 max_velocity-0.1 --loading_max_velocity 0.1
 2 9457 0.5 dead-beat --loading_response_memory 0 --loading_correction 1
 1 9457 0.65 defaults
 2 9457 0.65 defaults
