@@ -200,9 +200,10 @@ io::options make_options(parameters& p) {
               "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it; "
               "switch: the control --switch_to from the hold on; axial: the axial run alone, "
               "its UCS, E and nu (section 3.1's secants)");
-  o.choice("switch_to", p.switch_to, {"radial", "ae"},
-           "--mode switch: radial (the rollback, --loading_* options) or ae (the AE-energy servo "
-           "of paper_ucs --control ae at --loading_ae_rate)");
+  o.choice("switch_to", p.switch_to, {"radial", "ae", "okubo"},
+           "--mode switch: radial (the rollback, --loading_* options), okubo (the rollback on "
+           "Okubo's variable, as --feedback okubo) or ae (the AE-energy servo of paper_ucs "
+           "--control ae at --loading_ae_rate)");
   o.real("loading_radial_strain_rate", p.loading.radial_strain_rate, 0, 1e3,
          "--mode control: target radial strain rate, 1/s", true)
       .integer("loading_interval", p.loading.interval, 0, 100'000'000,
@@ -467,32 +468,43 @@ int run_model(const parameters& p, const laws<M>& law) {
     return 0;
   }
   if (p.mode == "switch") {
-    // The paper's control from the hold on, its target rate counted from there.
-    control::rollback<> c = lab::radial_rollback(p.loading, p.model, so.height, sim.dt);
-    c.start(sim, rig);
-    std::string failure;
-    try {
-      while (rig.curve.back().axial_stress >= p.end_fraction * peak &&
-             sim.st.step - held.step < static_cast<std::uint64_t>(p.max_hold_steps))
-        c.advance(sim, rig);
-    } catch (const control::control_error& e) {
-      failure = e.what();
+    // The paper's rollback from the hold on, on the radial strain or on Okubo's variable, its
+    // target rate counted from there.
+    const auto run_switch = [&](auto c) {
+      c.start(sim, rig);
+      std::string failure;
+      try {
+        while (rig.curve.back().axial_stress >= p.end_fraction * peak &&
+               sim.st.step - held.step < static_cast<std::uint64_t>(p.max_hold_steps))
+          c.advance(sim, rig);
+      } catch (const control::control_error& e) {
+        failure = e.what();
+      }
+      if (!p.curve.empty()) write_curve(p.curve, rig.curve);
+      const std::uint64_t steps_run = sim.st.step - held.step;
+      const measure::post_peak_fall f = measure::describe_fall(rig.curve, {}, rig.interval_log);
+      const measure::behaviour b = measure::classify(f, {});
+      std::printf(
+          "seed=%lld particles=%zu switch_to=%s peak_MPa=%.3f hold_stress_pct=%.2f interval=%llu "
+          "steps_run=%llu end_stress_pct=%.2f fall_points=%zu fall_intervals=%zu "
+          "fall_intervals_out_of_tolerance=%zu fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f "
+          "fall_retreat=%.4f misses=%llu behaviour=%s control_failure=%d\n",
+          static_cast<long long>(p.model.seed), sim.st.particles.size(), p.switch_to.c_str(),
+          peak / 1e6, 100 * held.axial_stress / peak, static_cast<unsigned long long>(c.interval),
+          static_cast<unsigned long long>(steps_run), 100 * rig.curve.back().axial_stress / peak,
+          f.points, f.intervals, f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise,
+          f.retreat, static_cast<unsigned long long>(c.misses), measure::to_string(b),
+          failure.empty() ? 0 : 1);
+      if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
+      return 0;
+    };
+    if (p.switch_to == "okubo") {
+      auto c = lab::radial_rollback(p.loading, p.model, so.height, sim.dt,
+                                    control::okubo{p.loading.okubo_alpha, 100e9});
+      c.rate = (1 - p.loading.okubo_alpha) * p.loading.radial_strain_rate / 0.3;
+      return run_switch(c);
     }
-    hold_steps = sim.st.step - held.step;
-    const measure::post_peak_fall f = measure::describe_fall(rig.curve, {}, rig.interval_log);
-    const measure::behaviour b = measure::classify(f, {});
-    std::printf(
-        "seed=%lld peak_MPa=%.3f hold_stress_pct=%.2f interval=%llu steps_run=%llu "
-        "end_stress_pct=%.2f fall_points=%zu fall_intervals=%zu "
-        "fall_intervals_out_of_tolerance=%zu fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f "
-        "fall_retreat=%.4f misses=%llu behaviour=%s control_failure=%d\n",
-        static_cast<long long>(p.model.seed), peak / 1e6, 100 * held.axial_stress / peak,
-        static_cast<unsigned long long>(c.interval), static_cast<unsigned long long>(hold_steps),
-        100 * rig.curve.back().axial_stress / peak, f.points, f.intervals,
-        f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat,
-        static_cast<unsigned long long>(c.misses), measure::to_string(b), failure.empty() ? 0 : 1);
-    if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
-    return 0;
+    return run_switch(lab::radial_rollback(p.loading, p.model, so.height, sim.dt));
   }
   rig.set_platen_velocity(sim, p.hold_velocity);
   const auto cracks = [](const measure::curve_point& q) {

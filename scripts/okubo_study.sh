@@ -5,8 +5,8 @@
 # (seeds 1 and 2) and at the paper's size (9,457 disks asked), with the alpha, tolerance, rate,
 # interval, damping and strength scatter of each row, a point every 50 steps; prints the runs'
 # table and, for the paper-size runs, how much the variable changes over the fall against its
-# tolerance band, and the same specimen with the platen held or backing off after the peak. About
-# 30 minutes on 2 cores.
+# tolerance band, and the same specimen with the platen held or backing off after the peak and
+# under the rollback from there on. About 30 minutes on 2 cores.
 #
 #   bash scripts/okubo_study.sh [OUT]   (OUT: default out/okubo_study)
 #
@@ -70,11 +70,21 @@ done | xargs -P "$jobs" -I{} sh -c '{}'
 
 # For comparison, the same paper-size specimen (seed 1) under axial control at 0.05 m/s to the
 # first point after the peak below 97.5% of it, then the platen held still or backing off.
-for v in 0 -1 -10; do
-  f="$out/hold_seed-1_disks-9457_v-$v"
-  [ -s "$f.txt" ] && continue
-  echo "$build/benchmarks/fall_study --particles 9457 --seed 1 --hold_velocity $v --end_fraction 0.001 --max_hold_steps 8000 --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
-done | xargs -P "$jobs" -I{} sh -c '{}'
+# From the same hold on, the rollback on Okubo's variable (--mode switch), its target counted
+# from there.
+{
+  for v in 0 -1 -10; do
+    f="$out/hold_seed-1_disks-9457_v-$v"
+    [ -s "$f.txt" ] && continue
+    echo "$build/benchmarks/fall_study --particles 9457 --seed 1 --hold_velocity $v --end_fraction 0.001 --max_hold_steps 8000 --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
+  done
+  for j in "2000 0.5" "9457 0.5" "9457 0.8"; do
+    set -- $j
+    f="$out/switch_seed-1_disks-$1_alpha-$2"
+    [ -s "$f.txt" ] && continue
+    echo "$build/benchmarks/fall_study --mode switch --switch_to okubo --particles $1 --seed 1 --loading_okubo_alpha $2 --end_fraction 0.45 --max_hold_steps 400000 --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
+  done
+} | xargs -P "$jobs" -I{} sh -c '{}'
 
 python3 - "$out" "$runs" <<'EOF'
 import csv, os, sys
@@ -153,6 +163,22 @@ for v in ("0", "-1", "-10"):
     print(f"| {v} | {float(h['peak_MPa']):.1f} | {h['hold_stress_pct']} | {reach('to_75_steps')} "
           f"| {reach('to_50_steps')} | {h['end_stress_pct']}, {h['hold_steps_run']} "
           f"| {h['cracks_at_hold']} | {h['cracks_at_end']} |")
+
+print("\n## Seed 1: the rollback on Okubo's variable from the hold (97.5% of the peak after it) "
+      "on\n")
+print("| disks | alpha | peak (MPa) | held at (% peak) | steps run | end (% peak) | points "
+      "| intervals | out of tolerance | max drop (% peak) | max rise (% peak) | retreat | verdict |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+for disks, alpha in (("2000", "0.5"), ("9457", "0.5"), ("9457", "0.8")):
+    h = kv_of(os.path.join(out, f"switch_seed-1_disks-{disks}_alpha-{alpha}.txt"))
+    if h is None:
+        continue
+    verdict = "control failure" if h["control_failure"] == "1" else h["behaviour"]
+    print(f"| {h['particles']} | {alpha} | {float(h['peak_MPa']):.1f} | {h['hold_stress_pct']} "
+          f"| {h['steps_run']} | {h['end_stress_pct']} | {h['fall_points']} "
+          f"| {h['fall_intervals']} | {h['fall_intervals_out_of_tolerance']} "
+          f"| {h['fall_max_drop_pct']} | {h['fall_max_rise_pct']} | {h['fall_retreat']} "
+          f"| {verdict} |")
 
 # Every trial of each interval from the one that holds the peak to the end, for the paper-size runs
 # at alpha 0.5 with the default and the 1% tolerance: how the stress at an interval's end answers
