@@ -974,7 +974,7 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "the peak, and at the paper's size it falls smoothly (seed 1: no drop above 4.1% or "
              "reload above 4.3%) within 2-3 intervals, the feedback changing by less than its "
              "band over the fall; held still just past its peak, the paper-size specimen stands "
-             "(96% of the peak after 8,000 steps), but once the fall under this rollback has "
+             "(96% of the peak after 200,000 steps), but once the fall under this rollback has "
              "begun the platen's rate no longer steers it");
   }
   if (r.cases.size() >= 2) {

@@ -76,7 +76,9 @@ done | xargs -P "$jobs" -I{} sh -c '{}'
   for v in 0 -1 -10; do
     f="$out/hold_seed-1_disks-9457_v-$v"
     [ -s "$f.txt" ] && continue
-    echo "$build/benchmarks/fall_study --particles 9457 --seed 1 --hold_velocity $v --end_fraction 0.001 --max_hold_steps 8000 --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
+    steps=8000
+    [ "$v" = 0 ] && steps=200000
+    echo "$build/benchmarks/fall_study --particles 9457 --seed 1 --hold_velocity $v --end_fraction 0.001 --max_hold_steps $steps --curve $f.csv > $f.tmp && mv $f.tmp $f.txt"
   done
   for j in "2000 0.5" "9457 0.5" "9457 0.8"; do
     set -- $j
@@ -150,11 +152,12 @@ for seed, alpha, label, curve, ip, a, b, c in big:
           f"| {(s[b] - s[a]) * 1e4:+.2f} | {dy[0.5] * 1e4:+.2f} | {dy[0.8] * 1e4:+.2f} "
           f"| {dy[0.9] * 1e4:+.2f} | {band * 1e4:.2f} |")
 
-print("\n## At the paper's size, seed 1: the platen held still or backing off from 97.5% of the "
-      "peak after it (8,000 steps at most)\n")
+print("\n## At the paper's size, seed 1: the platen held still (200,000 steps) or backing off "
+      "(8,000 steps at most) from 97.5% of the peak after it\n")
 print("| platen from the hold (m/s) | peak (MPa) | held at (% peak) | steps from the last point "
-      "above 95% to below 75% | 50% | end (% peak, steps) | cracks at the hold | at the end |")
-print("|---|---|---|---|---|---|---|---|")
+      "above 95% to below 75% | 50% | end (% peak, steps) | cracks at the hold | at the end "
+      "| steps from the hold to the last crack |")
+print("|---|---|---|---|---|---|---|---|---|")
 for v in ("0", "-1", "-10"):
     h = kv_of(os.path.join(out, f"hold_seed-1_disks-9457_v-{v}.txt"))
     if h is None:
@@ -162,7 +165,7 @@ for v in ("0", "-1", "-10"):
     reach = lambda k: "not reached" if h[k] == "-1" else h[k]
     print(f"| {v} | {float(h['peak_MPa']):.1f} | {h['hold_stress_pct']} | {reach('to_75_steps')} "
           f"| {reach('to_50_steps')} | {h['end_stress_pct']}, {h['hold_steps_run']} "
-          f"| {h['cracks_at_hold']} | {h['cracks_at_end']} |")
+          f"| {h['cracks_at_hold']} | {h['cracks_at_end']} | {h['last_crack_after_hold_steps']} |")
 
 print("\n## Seed 1: the rollback on Okubo's variable from the hold (97.5% of the peak after it) "
       "on\n")
