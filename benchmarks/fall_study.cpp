@@ -274,6 +274,21 @@ lab::stop_options stop_of(const lab::loading_options& l) {
   return stop;
 }
 
+/// The paper's rollback (lab::radial_rollback's settings) on Okubo's variable, axial strain -
+/// alpha stress / E with E = 100 GPa (--feedback okubo, --switch_to okubo), its target rising at
+/// (1 - alpha) x the radial rate / 0.3. The variable grows at (1 - alpha E_specimen / E) times the
+/// axial strain rate while the specimen is elastic (E_specimen near E here) and, past the peak,
+/// with the inelastic strain alone; it falls back when the platen unloads the specimen elastically.
+control::rollback<control::okubo> okubo_rollback(const parameters& p, double height, double dt) {
+  const double alpha = p.loading.okubo_alpha;
+  if (!(alpha < 1))
+    throw parameter_error("loading_okubo_alpha = " + std::to_string(alpha) +
+                          " with the okubo feedback; allowed range [0, 1)");
+  auto c = lab::radial_rollback(p.loading, p.model, height, dt, control::okubo{alpha, 100e9});
+  c.rate = (1 - alpha) * p.loading.radial_strain_rate / 0.3;
+  return c;
+}
+
 /// The run of --mode control with the rollback `c` on test `t`.
 template <class M, class Control>
 int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c) {
@@ -374,19 +389,8 @@ int run_control(const parameters& p, const laws<M>& law) {
   if (p.feedback == "gauge")
     return run_control_as(
         p, t, lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt));
-  if (p.feedback == "okubo") {
-    // Okubo's variable grows at (1 - alpha E_specimen / E) times the axial strain rate while the
-    // specimen is elastic (E_specimen near E = 100 GPa here) and, past the peak, with the
-    // inelastic strain alone; it falls back when the platen unloads the specimen elastically.
-    const double alpha = p.loading.okubo_alpha;
-    if (!(alpha < 1))
-      throw parameter_error("loading_okubo_alpha = " + std::to_string(alpha) +
-                            " with --feedback okubo; allowed range [0, 1)");
-    auto c = lab::radial_rollback(p.loading, p.model, p.model.height_mm * 1e-3, t.sim.dt,
-                                  control::okubo{alpha, 100e9});
-    c.rate = (1 - alpha) * p.loading.radial_strain_rate / 0.3;
-    return run_control_as(p, t, c);
-  }
+  if (p.feedback == "okubo")
+    return run_control_as(p, t, okubo_rollback(p, p.model.height_mm * 1e-3, t.sim.dt));
   const lab::specimen_options so = p.model.make_specimen();
   control::lateral_rows rows;
   rows.rows = measure::place_edge_gauges(t.sim.st.particles.x, 0.0, 0.0, so.width, so.height,
@@ -498,12 +502,7 @@ int run_model(const parameters& p, const laws<M>& law) {
       if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
       return 0;
     };
-    if (p.switch_to == "okubo") {
-      auto c = lab::radial_rollback(p.loading, p.model, so.height, sim.dt,
-                                    control::okubo{p.loading.okubo_alpha, 100e9});
-      c.rate = (1 - p.loading.okubo_alpha) * p.loading.radial_strain_rate / 0.3;
-      return run_switch(c);
-    }
+    if (p.switch_to == "okubo") return run_switch(okubo_rollback(p, so.height, sim.dt));
     return run_switch(lab::radial_rollback(p.loading, p.model, so.height, sim.dt));
   }
   rig.set_platen_velocity(sim, p.hold_velocity);
