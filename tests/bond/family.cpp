@@ -1,8 +1,8 @@
 // The same two-particle checks on every shipped bond law (bond::timoshenko_beam,
 // bond::parallel_bond, the paper's bond with its strengths scattered,
-// bond::weibull_strength<timoshenko_beam>, and softening, bond::linear_softening<timoshenko_beam>),
-// each through the engine's bond pass and the law's own
-// stiffnesses:
+// bond::weibull_strength<timoshenko_beam>, softening, bond::linear_softening<timoshenko_beam>,
+// and delayed, bond::delayed_breakage<timoshenko_beam>), each through the engine's bond pass and
+// the law's own stiffnesses:
 //
 // - a pure stretch gives fn = -kn (d - d0) along the bond (kn the law's normal_stiffness), no
 //   shear force and no torque;
@@ -10,6 +10,7 @@
 //   the force stays along the bond;
 // - the stored strain_energy equals the work done on the pair in a slow kinematic stretch, and in
 //   a slow turn of one disk (shear and rotational springs), within 1%.
+#include <rockdem/bond/delayed_breakage.hpp>
 #include <rockdem/bond/linear_softening.hpp>
 #include <rockdem/bond/parallel_bond.hpp>
 #include <rockdem/bond/timoshenko_beam.hpp>
@@ -45,6 +46,10 @@ template <class Law>
 void make_unbreakable(rockdem::bond::linear_softening<Law>& b) {
   make_unbreakable(b.law);
 }
+template <class Law>
+void make_unbreakable(rockdem::bond::delayed_breakage<Law>& b) {
+  make_unbreakable(b.law);
+}
 
 /// Two bonded disks on the x axis, touching, with an unbreakable bond.
 template <class Bond>
@@ -59,7 +64,8 @@ rockdem::simulation<pair_model<Bond>> bonded_pair() {
 TEST_CASE_TEMPLATE("bond law family: a pure stretch gives -kn (d - d0) along the bond", Bond,
                    rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond,
                    rockdem::bond::weibull_strength<rockdem::bond::timoshenko_beam>,
-                   rockdem::bond::linear_softening<rockdem::bond::timoshenko_beam>) {
+                   rockdem::bond::linear_softening<rockdem::bond::timoshenko_beam>,
+                   rockdem::bond::delayed_breakage<rockdem::bond::timoshenko_beam>) {
   auto sim = bonded_pair<Bond>();
   drive(sim, 200, {vec2(0, 0), vec2(0.02, 0)}, {0.0, 0.0});
   const auto& p = sim.st.particles;
@@ -77,7 +83,8 @@ TEST_CASE_TEMPLATE("bond law family: a pure stretch gives -kn (d - d0) along the
 TEST_CASE_TEMPLATE("bond law family: a rigid turn of a stretched pair leaves |force| unchanged",
                    Bond, rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond,
                    rockdem::bond::weibull_strength<rockdem::bond::timoshenko_beam>,
-                   rockdem::bond::linear_softening<rockdem::bond::timoshenko_beam>) {
+                   rockdem::bond::linear_softening<rockdem::bond::timoshenko_beam>,
+                   rockdem::bond::delayed_breakage<rockdem::bond::timoshenko_beam>) {
   auto sim = bonded_pair<Bond>();
   drive(sim, 200, {vec2(0, 0), vec2(0.02, 0)}, {0.0, 0.0});
   auto& p = sim.st.particles;
@@ -122,7 +129,8 @@ TEST_CASE_TEMPLATE("bond law family: a rigid turn of a stretched pair leaves |fo
 TEST_CASE_TEMPLATE("bond law family: the strain energy is the work of a slow stretch and turn",
                    Bond, rockdem::bond::timoshenko_beam, rockdem::bond::parallel_bond,
                    rockdem::bond::weibull_strength<rockdem::bond::timoshenko_beam>,
-                   rockdem::bond::linear_softening<rockdem::bond::timoshenko_beam>) {
+                   rockdem::bond::linear_softening<rockdem::bond::timoshenko_beam>,
+                   rockdem::bond::delayed_breakage<rockdem::bond::timoshenko_beam>) {
   SUBCASE("stretch: the normal spring") {
     auto sim = bonded_pair<Bond>();
     const double V = 1e-3;  // m/s: 2000 steps stretch the bond by about 1e-4 of its length
