@@ -51,6 +51,7 @@
 // peak, as laboratories do).
 
 #include <rockdem/bond/criteria.hpp>
+#include <rockdem/bond/delayed_breakage.hpp>
 #include <rockdem/bond/linear_softening.hpp>
 #include <rockdem/bond/weibull_strength.hpp>
 #include <rockdem/control/sliding_rollback.hpp>
@@ -76,6 +77,9 @@ using namespace rockdem;
 struct parameters {
   lab::paper_parameters model;
   std::string mode = "hold";
+  std::string intervals;  // --intervals: the accepted control intervals, CSV (empty: not)
+  std::int64_t servo_interval = 50;  // --switch_to ae: steps between the servo's updates
+  std::int64_t switch_after = 0;     // --mode switch: steps held still before the switch
   std::string switch_to = "radial";  // --mode switch: the control from the hold on
   lab::loading_options loading;      // --mode control: the run; hold: platen_velocity, record_every
   double platen_velocity = 0.05;     // m/s, axial control up to the hold
@@ -90,6 +94,7 @@ struct parameters {
   double bond_strength_weibull = 0;  // Weibull modulus of the strength scatter; 0: none
   std::int64_t bond_strength_seed = 0;
   double bond_softening = 0;  // softening ratio of the bonds (bond::linear_softening); 0: brittle
+  double bond_breakage_delay = 0;  // s over strength before a bond breaks (bond::delayed_breakage)
   std::string bond_tension = "paper";  // or "fibre": bond::timoshenko_beam_fibre's tension
   double bond_shear_friction = 0;      // > 0: bond::timoshenko_beam_coulomb over that tension
   std::string trials;  // --mode control: the rollback's trials to this CSV file (empty: not)
@@ -127,6 +132,9 @@ io::options make_options(parameters& p) {
       .integer("max_hold_steps", p.max_hold_steps, 1, 1'000'000'000,
                "most steps with the platen held")
       .text("curve", p.curve, "write the recorded curve to this CSV file (optional)")
+      .text("intervals", p.intervals,
+            "--mode control, switch: write the accepted control intervals to this CSV file "
+            "(end_step, error_over_scale, out_of_tolerance; optional)")
       .choice("damping", p.damping, {"viscous", "local"},
               "viscous: the paper's critical dashpots at --damping_ratio; local: Cundall's local "
               "damping at --local_damping_alpha instead (--damping_ratio unused)")
@@ -139,6 +147,10 @@ io::options make_options(parameters& p) {
             "0: every bond at the paper's strengths")
       .integer("bond_strength_seed", p.bond_strength_seed, 0, 1'000'000'000,
                "--bond_strength_weibull: redraws the factors on the same packing")
+      .real("bond_breakage_delay", p.bond_breakage_delay, 0, 1,
+            "s a bond spends over its strength, carrying its load, before it breaks "
+            "(bond::delayed_breakage over the paper's bond: a platen that unloads it sooner saves "
+            "it); 0: the paper's bonds, broken at the step")
       .real("bond_softening", p.bond_softening, 0, 1000,
             "softening ratio R of the bonds: past its strength a bond's load falls linearly to "
             "zero over R times the deformation at the strength, and it breaks there "
@@ -225,7 +237,16 @@ io::options make_options(parameters& p) {
       .real("loading_okubo_alpha", p.loading.okubo_alpha, 0, 1,
             "--feedback okubo: alpha of the feedback axial strain - alpha stress / E")
       .real("loading_ae_rate", p.loading.ae_rate, 0, 1e6,
-            "--mode switch --switch_to ae: target AE energy rate, J/m/s", true);
+            "--mode switch --switch_to ae: target AE energy rate, J/m/s", true)
+      .real("loading_servo_time", p.loading.servo_time, 0, 1,
+            "--mode switch --switch_to ae: the servo's response time tau, s (kp = H / (4e4 J/m "
+            "tau), ti = 4 tau)",
+            true)
+      .integer("switch_after", p.switch_after, 0, 1'000'000'000,
+               "--mode switch: steps the platen is held still at the hold before the control "
+               "takes over (its target counted from there)")
+      .integer("servo_interval", p.servo_interval, 1, 100'000,
+               "--mode switch --switch_to ae: steps between the servo's speed updates");
   return o;
 }
 
@@ -242,11 +263,22 @@ long long steps_below(const std::vector<measure::curve_point>& c, std::size_t fr
 void write_curve(const std::string& path, const std::vector<measure::curve_point>& c) {
   std::ostringstream s;
   s.precision(17);
-  s << "step,time_s,axial_strain,radial_strain,axial_stress_MPa,platen_velocity_m_s,cracks\n";
+  s << "step,time_s,axial_strain,radial_strain,axial_stress_MPa,platen_velocity_m_s,cracks,"
+       "ae_energy_J_m\n";
   for (const auto& q : c)
     s << q.step << ',' << q.time << ',' << q.axial_strain << ',' << q.radial_strain << ','
       << q.axial_stress / 1e6 << ',' << q.platen_velocity << ','
-      << q.tensile_cracks + q.shear_cracks << '\n';
+      << q.tensile_cracks + q.shear_cracks << ',' << q.ae_energy << '\n';
+  io::write_file_atomically(path, s.str());
+}
+
+/// The control intervals a run accepted (lab::rig::interval_log): the step at each one's end, its
+/// end error over the controller's scale, and 1 where that is out of tolerance.
+void write_intervals(const std::string& path, const std::vector<measure::control_interval>& log) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "end_step,error_over_scale,out_of_tolerance\n";
+  for (const auto& i : log) s << i.end_step << ',' << i.error << ',' << i.out_of_tolerance << '\n';
   io::write_file_atomically(path, s.str());
 }
 
@@ -332,6 +364,7 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
   }
   if (!p.trials.empty()) io::write_file_atomically(p.trials, trials.str());
   if (!p.curve.empty()) write_curve(p.curve, r.curve);
+  if (!p.intervals.empty()) write_intervals(p.intervals, r.interval_log);
   const lab::ucs_results res = lab::analyse(r.curve, 0, r.interval_log);
   const auto& f = res.fall;
   std::printf(
@@ -447,28 +480,47 @@ int run_model(const parameters& p, const laws<M>& law) {
     throw std::runtime_error("the second pass does not repeat the first");
   const auto n = static_cast<std::uint64_t>(p.record_every);
   std::uint64_t hold_steps = 0;
+  if (p.mode == "switch" && p.switch_after > 0) {
+    // The platen held still for --switch_after steps first: the burst that starts at the peak
+    // runs its course before the control takes over.
+    rig.set_platen_velocity(sim, 0.0);
+    while (hold_steps < static_cast<std::uint64_t>(p.switch_after)) {
+      const std::uint64_t k = std::min(n, static_cast<std::uint64_t>(p.switch_after) - hold_steps);
+      rig.advance(sim, k);
+      hold_steps += k;
+    }
+  }
   if (p.mode == "switch" && p.switch_to == "ae") {
     // paper_ucs's AE servo (lab/paper_ucs.hpp): kp = H / (g tau), ti = 4 tau, g = 4e4 J/m.
+    const double switch_stress = rig.curve.back().axial_stress;
     control::servo<control::ae_energy> c;
     c.rate = p.loading.ae_rate;
     c.kp = so.height / (4e4 * p.loading.servo_time);
     c.ti = 4 * p.loading.servo_time;
-    c.interval = 50;
+    c.interval = static_cast<std::uint64_t>(p.servo_interval);
     c.max_velocity = p.loading.max_velocity;
     c.start(sim, rig);
     while (rig.curve.back().axial_stress >= p.end_fraction * peak &&
            sim.st.step - held.step < static_cast<std::uint64_t>(p.max_hold_steps))
       c.advance(sim, rig);
+    if (!p.curve.empty()) write_curve(p.curve, rig.curve);
+    if (!p.intervals.empty()) write_intervals(p.intervals, rig.interval_log);
     const measure::post_peak_fall f = measure::describe_fall(rig.curve, {}, rig.interval_log);
     std::printf(
-        "seed=%lld peak_MPa=%.3f hold_stress_pct=%.2f steps_run=%llu end_stress_pct=%.2f "
+        "seed=%lld particles=%zu height_m=%.6g bond_breakage_delay=%g ae_rate=%g peak_MPa=%.3f "
+        "hold_stress_pct=%.2f "
+        "steps_run=%llu "
+        "switch_after=%lld switch_stress_pct=%.2f end_stress_pct=%.2f ae_at_switch_J_m=%.4g "
+        "ae_at_end_J_m=%.4g ae_target_at_end_J_m=%.4g "
         "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
         "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f behaviour=%s\n",
-        static_cast<long long>(p.model.seed), peak / 1e6, 100 * held.axial_stress / peak,
+        static_cast<long long>(p.model.seed), sim.st.particles.size(), so.height,
+        p.bond_breakage_delay, c.rate, peak / 1e6, 100 * held.axial_stress / peak,
         static_cast<unsigned long long>(sim.st.step - held.step),
-        100 * rig.curve.back().axial_stress / peak, f.points, f.intervals,
-        f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise, f.retreat,
-        measure::to_string(measure::classify(f, {})));
+        static_cast<long long>(p.switch_after), 100 * switch_stress / peak,
+        100 * rig.curve.back().axial_stress / peak, c.y0, sim.st.log.energy, c.target(sim.st.time),
+        f.points, f.intervals, f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise,
+        f.retreat, measure::to_string(measure::classify(f, {})));
     return 0;
   }
   if (p.mode == "switch") {
@@ -485,6 +537,7 @@ int run_model(const parameters& p, const laws<M>& law) {
         failure = e.what();
       }
       if (!p.curve.empty()) write_curve(p.curve, rig.curve);
+      if (!p.intervals.empty()) write_intervals(p.intervals, rig.interval_log);
       const std::uint64_t steps_run = sim.st.step - held.step;
       const measure::post_peak_fall f = measure::describe_fall(rig.curve, {}, rig.interval_log);
       const measure::behaviour b = measure::classify(f, {});
@@ -570,12 +623,21 @@ int run_with_bond(const parameters& p, const Bond& bond) {
 int run(const parameters& p) {
   const bond::timoshenko_beam paper = p.model.make_laws().bond;
   if (p.bond_tension != "paper" || p.bond_shear_friction > 0) {
-    if (p.bond_softening > 0 || p.bond_strength_weibull > 0)
+    if (p.bond_softening > 0 || p.bond_strength_weibull > 0 || p.bond_breakage_delay > 0)
       throw parameter_error(
-          "bond_tension fibre or bond_shear_friction > 0: not with bond_softening or "
-          "bond_strength_weibull");
+          "bond_tension fibre or bond_shear_friction > 0: not with bond_softening, "
+          "bond_strength_weibull or bond_breakage_delay");
     return bond::with_criteria(paper, p.bond_tension == "fibre", p.bond_shear_friction,
                                [&](const auto& b) { return run_with_bond(p, b); });
+  }
+  if (p.bond_breakage_delay > 0) {
+    if (p.bond_softening > 0 || p.bond_strength_weibull > 0)
+      throw parameter_error(
+          "bond_breakage_delay > 0: not with bond_softening or bond_strength_weibull");
+    bond::delayed_breakage<bond::timoshenko_beam> delayed;
+    delayed.law = paper;
+    delayed.delay = p.bond_breakage_delay;
+    return run_with_bond(p, delayed);
   }
   if (p.bond_softening > 0) {
     if (p.bond_strength_weibull > 0)
