@@ -233,6 +233,7 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   j["fall_axial_strain_retreat"] = res.fall.retreat;
   j["fall_max_rise"] = res.fall.max_rise;
   j["fall_max_drop"] = res.fall.max_drop;
+  j["fall_unloading"] = res.fall.unloading;
   j["control"] = p.loading.control;
   lab::summarize_run(j, pk, test.sim.dt, test.sim.st.step);
   j["stop_reason"] = o.control_failure.empty() ? lab::to_string(o.why) : "control_failure";

@@ -240,6 +240,39 @@ TEST_CASE("classify: Class I when the axial strain keeps growing, Class II when 
   CHECK(classify(synthetic(true, nu, 5e-20, 200, 0.10)) == behaviour::class_II);
 }
 
+TEST_CASE("classify: an elastic unloading after the peak is not a branch of failure") {
+  using rockdem::measure::classify;
+  // synthetic()'s loading to the peak (linear with modulus E up to 60% of it), then 32 points from
+  // 97% to 45% of the peak with the axial strain falling back by m (peak - s) / E: m = 1 unloads
+  // the intact specimen elastically, m = 1.25 a damaged one (modulus 0.8 E), m = 0.5 is a branch
+  // along which cracks hold half of the strain. The unloading share is m, and only the branch is
+  // Class II.
+  const auto fall = [](double m) {
+    auto c = synthetic(false);
+    c.resize(201);
+    const curve_point top = c.back();
+    for (double s : gradual(30)) {
+      const double eps = top.axial_strain - m * (1.0 - s) * peak / E;
+      c.push_back(pt(eps, top.radial_strain * (2.0 - s), s * peak));
+    }
+    return c;
+  };
+  for (double m : {1.0, 1.25, 0.5}) {
+    CAPTURE(m);
+    const auto f = describe_fall(fall(m));
+    CHECK(f.complete);
+    CHECK(f.points == 30);
+    CHECK(rel(f.unloading, m) < 1e-9);
+    CHECK(classify(fall(m)) == (m < 0.9 ? behaviour::class_II : behaviour::failed_beyond_control));
+  }
+  // The threshold is an option: at 1.3 the damaged specimen's unloading passes.
+  CHECK(classify(fall(1.25), classify_options{.max_unloading = 1.3}) == behaviour::class_II);
+  // A fall that does not reach 50% of the peak is not judged on it.
+  auto stopped = fall(1.0);
+  stopped.pop_back();
+  CHECK(describe_fall(stopped).unloading == 0.0);
+}
+
 TEST_CASE("classify: borderline curves") {
   using rockdem::measure::classify;
   const auto base = synthetic(false);

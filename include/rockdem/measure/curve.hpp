@@ -196,6 +196,14 @@ struct classify_options {
   /// Accepted control intervals that end within the fall (from the fall's first point to its last
   /// point above `lower` x the peak); checked only when a log of the intervals is given.
   std::size_t min_intervals = 10;
+  /// An unloading, not a branch of failure: the axial strain's retreat over the fall (from the
+  /// last point above `upper` x the peak to the lowest strain up to the end of the fall) times the
+  /// specimen's modulus (the secant from the first point at 20% of the peak to the first at 50%
+  /// before it), over the stress's fall from that point to the end. The intact specimen unloaded
+  /// elastically gives 1, a damaged one more (its modulus is lower); along a branch of failure
+  /// the cracks that open keep the strain from falling back as far, and it is below 1. At 0.9 the
+  /// cracks account for a tenth of the stress's fall at least.
+  double max_unloading = 0.9;
 
   void validate() const {
     require_non_negative("classify tolerance", tolerance);
@@ -204,6 +212,7 @@ struct classify_options {
       rockdem::detail::throw_range("classify upper", upper, "(lower, 1]");
     require_non_negative("classify max_rise", max_rise);
     require_positive("classify max_drop", max_drop);
+    require_positive("classify max_unloading", max_unloading);
   }
 };
 
@@ -227,6 +236,10 @@ struct post_peak_fall {
   bool intervals_logged = false;  ///< a log of control intervals was given
   std::size_t intervals = 0;      ///< logged intervals ending from step(first) to step(end - 1)
   std::size_t intervals_out_of_tolerance = 0;  ///< of those, accepted out of tolerance
+  /// The fall's retreat times the specimen's modulus over its stress fall
+  /// (classify_options::max_unloading); 0 when the fall is not complete or the curve before the
+  /// peak does not cross 20% and 50% of it.
+  double unloading = 0;
 };
 
 /// @brief Read the fall after the peak of `c` (post_peak_fall), with the accepted control
@@ -259,6 +272,21 @@ inline post_peak_fall describe_fall(const std::vector<curve_point>& c,
   }
   for (std::size_t i = f.first; i < std::min(f.end + 1, n); ++i)
     f.max_drop = std::max(f.max_drop, (c[i - 1].axial_stress - c[i].axial_stress) / s_peak);
+  if (f.complete && f.first > f.peak) {
+    std::size_t i20 = 0;
+    while (i20 < f.peak && c[i20].axial_stress < 0.2 * s_peak) ++i20;
+    std::size_t i50 = i20;
+    while (i50 < f.peak && c[i50].axial_stress < 0.5 * s_peak) ++i50;
+    const double de = c[i50].axial_strain - c[i20].axial_strain;
+    const std::size_t a = f.first - 1;  // the last point above `upper` x the peak
+    const double ds = c[a].axial_stress - c[f.end].axial_stress;
+    if (i50 < f.peak && de > 0.0 && ds > 0.0) {
+      const double modulus = (c[i50].axial_stress - c[i20].axial_stress) / de;
+      double lowest = c[a].axial_strain;
+      for (std::size_t i = a; i <= f.end; ++i) lowest = std::min(lowest, c[i].axial_strain);
+      f.unloading = modulus * (c[a].axial_strain - lowest) / ds;
+    }
+  }
   f.intervals_logged = !intervals.empty();
   if (f.end > f.first)
     for (const auto& k : intervals)
@@ -272,12 +300,13 @@ inline post_peak_fall describe_fall(const std::vector<curve_point>& c,
 /// @brief The verdict on a fall read by describe_fall: Class I when the axial strain does not
 /// fall back by more than `o.tolerance` of the peak's; else Class II when the fall is a followed
 /// branch (classify_options: at least `min_points` points, no fall between two points above
-/// `max_drop`, no rise above `max_rise`, and with a log at least `min_intervals` intervals, none
-/// out of tolerance); else failed_beyond_control.
+/// `max_drop`, no rise above `max_rise`, a retreat short of an elastic unloading's,
+/// `max_unloading`, and with a log at least `min_intervals` intervals, none out of tolerance); else
+/// failed_beyond_control.
 inline behaviour classify(const post_peak_fall& f, const classify_options& o = {}) {
   if (!(f.retreat > o.tolerance)) return behaviour::class_I;
   const bool followed = f.points >= o.min_points && f.max_drop <= o.max_drop &&
-                        f.max_rise <= o.max_rise &&
+                        f.max_rise <= o.max_rise && f.unloading <= o.max_unloading &&
                         (!f.intervals_logged ||
                          (f.intervals >= o.min_intervals && f.intervals_out_of_tolerance == 0));
   return followed ? behaviour::class_II : behaviour::failed_beyond_control;
