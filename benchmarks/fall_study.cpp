@@ -373,7 +373,7 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
       "ucs_MPa=%.3f stop=%s "
       "control_failure=%d reruns=%llu rerun_steps=%llu behaviour=%s "
       "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
-      "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f\n",
+      "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f fall_unloading=%.3f\n",
       static_cast<long long>(p.model.seed), p.damping.c_str(), p.bond_strength_weibull,
       p.bond_softening, p.feedback.c_str(), static_cast<long long>(p.sliding_lookback),
       static_cast<long long>(p.fall_interval), p.fall_rate_factor, t.sim.st.particles.size(),
@@ -381,7 +381,7 @@ int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c
       failure.empty() ? lab::to_string(why) : "control_failure", failure.empty() ? 0 : 1,
       static_cast<unsigned long long>(r.reruns), static_cast<unsigned long long>(r.rerun_steps),
       measure::to_string(res.behaviour), f.points, f.intervals, f.intervals_out_of_tolerance,
-      100 * f.max_drop, 100 * f.max_rise, f.retreat);
+      100 * f.max_drop, 100 * f.max_rise, f.retreat, f.unloading);
   if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
   return 0;
 }
@@ -513,14 +513,15 @@ int run_model(const parameters& p, const laws<M>& law) {
         "switch_after=%lld switch_stress_pct=%.2f end_stress_pct=%.2f ae_at_switch_J_m=%.4g "
         "ae_at_end_J_m=%.4g ae_target_at_end_J_m=%.4g "
         "fall_points=%zu fall_intervals=%zu fall_intervals_out_of_tolerance=%zu "
-        "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f behaviour=%s\n",
+        "fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f fall_retreat=%.4f fall_unloading=%.3f "
+        "behaviour=%s\n",
         static_cast<long long>(p.model.seed), sim.st.particles.size(), so.height,
         p.bond_breakage_delay, c.rate, peak / 1e6, 100 * held.axial_stress / peak,
         static_cast<unsigned long long>(sim.st.step - held.step),
         static_cast<long long>(p.switch_after), 100 * switch_stress / peak,
         100 * rig.curve.back().axial_stress / peak, c.y0, sim.st.log.energy, c.target(sim.st.time),
         f.points, f.intervals, f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise,
-        f.retreat, measure::to_string(measure::classify(f, {})));
+        f.retreat, f.unloading, measure::to_string(measure::classify(f, {})));
     return 0;
   }
   if (p.mode == "switch") {
@@ -545,12 +546,12 @@ int run_model(const parameters& p, const laws<M>& law) {
           "seed=%lld particles=%zu switch_to=%s peak_MPa=%.3f hold_stress_pct=%.2f interval=%llu "
           "steps_run=%llu end_stress_pct=%.2f fall_points=%zu fall_intervals=%zu "
           "fall_intervals_out_of_tolerance=%zu fall_max_drop_pct=%.2f fall_max_rise_pct=%.2f "
-          "fall_retreat=%.4f misses=%llu behaviour=%s control_failure=%d\n",
+          "fall_retreat=%.4f fall_unloading=%.3f misses=%llu behaviour=%s control_failure=%d\n",
           static_cast<long long>(p.model.seed), sim.st.particles.size(), p.switch_to.c_str(),
           peak / 1e6, 100 * held.axial_stress / peak, static_cast<unsigned long long>(c.interval),
           static_cast<unsigned long long>(steps_run), 100 * rig.curve.back().axial_stress / peak,
           f.points, f.intervals, f.intervals_out_of_tolerance, 100 * f.max_drop, 100 * f.max_rise,
-          f.retreat, static_cast<unsigned long long>(c.misses), measure::to_string(b),
+          f.retreat, f.unloading, static_cast<unsigned long long>(c.misses), measure::to_string(b),
           failure.empty() ? 0 : 1);
       if (!failure.empty()) std::fprintf(stderr, "%s\n", failure.c_str());
       return 0;

@@ -975,7 +975,10 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "reload above 4.3%) within 2-3 intervals, the feedback changing by less than its "
              "band over the fall; held still just past its peak, the paper-size specimen stands "
              "(96% of the peak after 200,000 steps), but once the fall under this rollback has "
-             "begun the platen's rate no longer steers it");
+             "begun the platen's rate no longer steers it; the AE-energy servo from the hold "
+             "(`--switch_to ae`, ramps of 2-400 kJ/m/s) meets a slow ramp by unloading the "
+             "specimen elastically, and where bonds break in the fall they release 0.6-1.4 MJ/m/s "
+             "whatever the ramp, within 0.8-11 transits of the height");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();

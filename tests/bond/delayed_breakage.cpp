@@ -37,6 +37,7 @@ TEST_CASE("delayed_breakage: held over its strength, the bond breaks when the de
   delayed law;
   law.delay = 10.5 * dt;  // the 11th step over the strength is the first at or past the delay
   auto s = law.make_state(ra, rb, d0);
+  CHECK(sizeof s == 40);  // the paper bond's 32 bytes and the time over strength
   const double D = s.inner.diameter;
   std::optional<rockdem::bond::crack> c;
   int n = 0;
