@@ -978,7 +978,10 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "begun the platen's rate no longer steers it; the AE-energy servo from the hold "
              "(`--switch_to ae`, ramps of 2-400 kJ/m/s) meets a slow ramp by unloading the "
              "specimen elastically, and where bonds break in the fall they release 0.6-1.4 MJ/m/s "
-             "whatever the ramp, within 0.8-11 transits of the height");
+             "whatever the ramp, within 0.8-11 transits of the height; with bonds that break "
+             "after 20-100 us over their strength (`--bond_breakage_delay`) the held specimen "
+             "falls by itself over 16-37 transits and unloading slows its cracking, but no "
+             "control follows the fall and the peak rises by 4-8%");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();
