@@ -18,7 +18,8 @@
 // the last recorded point where more broke. --hold_velocity < 0 backs the platen off from the
 // hold instead of holding it: whether unloading the specimen stops the cracking, and how soon.
 // `--curve FILE` writes the recorded curve of the second pass, or of --mode control's run (step,
-// time_s, axial_strain, radial_strain, axial_stress_MPa, platen_velocity_m_s, cracks).
+// time_s, axial_strain, radial_strain, axial_stress_MPa, platen_velocity_m_s, cracks,
+// ae_energy_J_m); `--intervals FILE` the accepted control intervals of --mode control and switch.
 //
 // --damping local replaces the paper's critical dashpots by Cundall's local damping
 // (damping::local_cundall, --local_damping_alpha), in every mode: how a damping that does not
@@ -48,7 +49,12 @@
 // unloads lets the rollback follow the fall. --loading_fall_interval N and
 // --loading_fall_rate_factor F change the rollback's interval and its target's rate once the
 // stress has fallen below --loading_fall_fraction x its running peak (a slower rate after the
-// peak, as laboratories do).
+// peak, as laboratories do). --mode switch --switch_to ae hands the platen at the hold, after
+// --switch_after steps held still, to paper_ucs's AE-energy servo (--loading_ae_rate,
+// --loading_servo_time, --servo_interval): whether a feedback that rises with the breaks holds the
+// fall where the specimen stands past its peak. --bond_breakage_delay T makes every bond break
+// only once it has spent T seconds over its strength (bond::delayed_breakage over the paper's
+// bond), in every mode: whether cracks that wait for the platen let a control follow the fall.
 
 #include <rockdem/bond/criteria.hpp>
 #include <rockdem/bond/delayed_breakage.hpp>
