@@ -69,7 +69,6 @@ for line in runs.splitlines():
         continue
     kv = kv_of(stem + ".txt")
     c = list(csv.DictReader(open(stem + ".csv")))
-    log = list(csv.DictReader(open(stem + "-intervals.csv")))
     step = [int(r["step"]) for r in c]
     t = [float(r["time_s"]) for r in c]
     s = [float(r["axial_stress_MPa"]) for r in c]
