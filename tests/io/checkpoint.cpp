@@ -79,6 +79,10 @@ simulation<M> lattice() {
   top.point = vec2(0, (side - 1) * row + radius);
   top.normal = vec2(0, -1);
   top.velocity = vec2(0, -0.05);
+  // A shallow jaw (R = 1 km, its apex over the lattice's middle, its sides 9 nm lower at the
+  // edge particles), so that the curvature travels too.
+  top.point.x() = (side - 1) * radius;
+  top.curvature = 1e-3;
   laws<M> law;
   law.bond.tensile_strength = 15.0e6;  // a quarter of Table 2's, so bonds break within the test
   law.bond.shear_strength = 60.0e6;
@@ -130,6 +134,7 @@ void require_identical(const state<paper_model>& a, const state<paper_model>& b)
     CHECK(same_bits(a.walls[k].youngs_modulus, b.walls[k].youngs_modulus));
     CHECK(same_bits(a.walls[k].poissons_ratio, b.walls[k].poissons_ratio));
     CHECK(same_bits(a.walls[k].friction, b.walls[k].friction));
+    CHECK(same_bits(a.walls[k].curvature, b.walls[k].curvature));
   }
 
   REQUIRE(a.log.cracks.size() == b.log.cracks.size());

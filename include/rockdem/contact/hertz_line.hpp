@@ -59,8 +59,8 @@ struct hertz_line {
     return {disk_disk_curve(youngs_modulus, poissons_ratio, ra, rb).beta, {}};
   }
   wall_state_type make_wall_state(double r, const boundary::platen& w) const {
-    const hertz_line_curve c =
-        disk_wall_curve(youngs_modulus, poissons_ratio, w.youngs_modulus, w.poissons_ratio, r);
+    const hertz_line_curve c = disk_wall_curve(youngs_modulus, poissons_ratio, w.youngs_modulus,
+                                               w.poissons_ratio, w.contact_radius(r));
     return {c.alpha, c.beta, {}};
   }
 

@@ -206,7 +206,7 @@ void describe(Ar& ar, S& c) {
 
 template <class Ar, same_unqualified<boundary::platen> S>
 void describe(Ar& ar, S& w) {
-  auto& [point, normal, velocity, youngs_modulus, poissons_ratio, friction, force] = w;
+  auto& [point, normal, velocity, youngs_modulus, poissons_ratio, friction, force, curvature] = w;
   ar(point, "platen.point");
   ar(normal, "platen.normal");
   ar(velocity, "platen.velocity");
@@ -214,6 +214,7 @@ void describe(Ar& ar, S& w) {
   ar(poissons_ratio, "platen.poissons_ratio");
   ar(friction, "platen.friction");
   ar(force, "platen.force");
+  ar(curvature, "platen.curvature");
 }
 
 template <class T>

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// @brief The Brazilian (indirect tension) test of sections 3.3 and 4.2: a packed disk between
-/// two flat platens, the top one moved down at constant speed, the splitting force read off the
-/// top platen. The result is the Brazilian tensile strength sigma_t = 2 F_peak / (pi D), F per
-/// unit thickness (N/m) in this 2D model.
+/// two flat platens (the paper's) or two curved jaws (the ISRM suggested method's,
+/// boundary::platen::curvature), the top one moved down at constant speed, the splitting force
+/// read off the top platen. The result is the Brazilian tensile strength sigma_t = 2 F_peak / (pi
+/// D), F per unit thickness (N/m) in this 2D model.
 ///
 /// The paper's model (section 4.2, Table 2) is a disk of 96 mm with the same particle count and
 /// radius distribution as the 51 x 143 mm UCS model (about 9,400 particles), so that the two
@@ -91,8 +92,10 @@ using brazilian_test = compression_test<M>;
 /// (specimen::pack(circle{D}, ...)): every touching pair bonded (section 4.1), the bottom
 /// platen fixed at the lowest point of the lowest particle, the top platen touching the highest,
 /// normals facing each other; `platen` gives their material (Table 2: steel, E 200 GPa, nu 0.3,
-/// friction 0.3). Load it with control::axial_strain (the top platen moves down at constant
-/// speed) through lab::run_compression with brazilian_stop().
+/// friction 0.3) and shape (curvature 1 / (1.5 D / 2) for the ISRM jaws, their apexes on the
+/// vertical diameter where their circles first meet a particle). Load it with control::axial_strain
+/// (the top platen moves down at constant speed) through lab::run_compression with
+/// brazilian_stop().
 template <class M>
 brazilian_test<M> make_brazilian_test(const specimen::packing& pk, double diameter,
                                       const laws<M>& law, const settings& cfg,

@@ -11,6 +11,7 @@
 #include "rockdem/specimen/constructive_packing.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -95,9 +96,38 @@ struct compression_test {
   lab::rig<M> rig;
 };
 
+/// @brief The height of the top platen's point on the line x = xc (side = +1), or the bottom
+/// one's (side = -1), at which it just touches the packing: the highest particle top, or the
+/// lowest bottom, on a flat platen; on a jaw of radius R the place where its circle first meets a
+/// particle, y_i +- (R - sqrt((R - r_i)^2 - (x_i - xc)^2)).
+inline double touching_height(const specimen::packing& pk, const boundary::platen& platen,
+                              double xc, double side) {
+  double h = -side * INFINITY;
+  for (std::size_t i = 0; i < pk.r.size(); ++i) {
+    double reach = pk.r[i];
+    if (!platen.flat()) {
+      const double R = 1.0 / platen.curvature;
+      const double dx = pk.x[i] - xc;
+      const double q = (R - pk.r[i]) * (R - pk.r[i]) - dx * dx;
+      if (!(q >= 0))
+        throw parameter_error("platen.curvature " + detail::format_value(platen.curvature) +
+                              " 1/m is outside the allowed range: its radius " +
+                              detail::format_value(R) + " m must hold particle " +
+                              std::to_string(i) + ", " + detail::format_value(std::abs(dx)) +
+                              " m from the loading axis");
+      reach = R - std::sqrt(q);
+    }
+    const double y = pk.y[i] + side * reach;
+    h = side > 0 ? std::max(h, y) : std::min(h, y);
+  }
+  return h;
+}
+
 /// @brief Build a compression test: every touching pair bonded (section 4.1), platens touching
 /// the lowest and highest particles, gauges at 90% span (Fig 5). `platen` gives the platen
-/// material (Table 2: steel, E 200 GPa, nu 0.3, friction 0.3).
+/// material (Table 2: steel, E 200 GPa, nu 0.3, friction 0.3) and its shape: a curved platen
+/// (boundary::basic_platen::curvature > 0, the jaws of a Brazilian test) has its apex on the
+/// specimen's axis x = width / 2.
 template <class M>
 compression_test<M> make_compression_test(const specimen::packing& pk, double width, double height,
                                           const laws<M>& law, const settings& cfg,
@@ -105,16 +135,14 @@ compression_test<M> make_compression_test(const specimen::packing& pk, double wi
                                           std::uint64_t record_every = 100, bool local = false) {
   specimen_input in{pk.x, pk.y, pk.r, {}};
   if constexpr (M::has_bonds) in.bonds = pk.bonds;
-  double lo = INFINITY, hi = -INFINITY;
-  for (std::size_t i = 0; i < pk.r.size(); ++i) {
-    lo = std::min(lo, pk.y[i] - pk.r[i]);
-    hi = std::max(hi, pk.y[i] + pk.r[i]);
-  }
+  const double xc = 0.5 * width;
+  const double lo = touching_height(pk, platen, xc, -1.0);
+  const double hi = touching_height(pk, platen, xc, +1.0);
   boundary::platen bottom = platen, top = platen;
-  bottom.point = vec2(0.0, lo);
+  bottom.point = vec2(xc, lo);
   bottom.normal = vec2(0.0, 1.0);
   bottom.velocity = vec2::Zero();
-  top.point = vec2(0.0, hi);
+  top.point = vec2(xc, hi);
   top.normal = vec2(0.0, -1.0);
   top.velocity = vec2::Zero();
   compression_test<M> t{make_simulation<M>(in, {bottom, top}, law, cfg), {}};

@@ -50,12 +50,18 @@ inline void validate_walls(const std::vector<boundary::platen>& walls, const spe
                               " m is outside the allowed range (0, inf)");
     }
   for (std::size_t k = 0; k < walls.size(); ++k)
-    for (std::size_t i = 0; i < in.r.size(); ++i)
+    for (std::size_t i = 0; i < in.r.size(); ++i) {
+      if (!(in.r[i] * walls[k].curvature < 1.0))
+        throw parameter_error("platen " + std::to_string(k) + ".curvature " +
+                              format_value(walls[k].curvature) + " 1/m is outside the allowed " +
+                              "range [0, " + format_value(1.0 / in.r[i]) + ") for particle " +
+                              std::to_string(i) + " (its radius must be below the platen's)");
       if (!(walls[k].distance(vec2(in.x[i], in.y[i])) > 0))
         throw parameter_error("particle " + std::to_string(i) + " lies behind platen " +
                               std::to_string(k) + " (signed distance " +
                               format_value(walls[k].distance(vec2(in.x[i], in.y[i]))) +
                               " m; allowed range (0, inf))");
+    }
 }
 
 }  // namespace detail

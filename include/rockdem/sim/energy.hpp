@@ -84,8 +84,9 @@ double contact_energy(const simulation<M>& sim, const std::vector<typename M::sp
       e += sim.law.contact.strain_energy(c.s, delta);
     }
     for (const auto& c : sim.st.wall_contacts) {
-      const auto& w = sim.st.walls[c.wall];
-      const double delta = p.r[c.p] - (x[c.p] - wall_points[c.wall]).dot(w.normal);
+      auto w = sim.st.walls[c.wall];
+      w.point = wall_points[c.wall];
+      const double delta = p.r[c.p] - w.distance(x[c.p]);
       e += sim.law.contact.wall_strain_energy(c.s, delta);
     }
   }

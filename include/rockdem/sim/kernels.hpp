@@ -450,6 +450,7 @@ void wall_range(simulation<M>& sim, std::size_t first, std::size_t last) {
       term.cn = cn;
       term.cs = cs;
       term.lever = g.l;
+      term.normal = g.n;
     }
   }
 }
@@ -488,8 +489,8 @@ void wall_reactions(simulation<M>& sim) {
       boundary::platen& wall = st.walls[c.wall];
       auto f = term.spring;
       if constexpr (M::damper::viscous) {
-        // The contact's frame as wall_range had it: the platen's normal, the lever arm.
-        const typename frames::wall g = frames::wall::with_lever(wall, term.lever);
+        // The contact's frame as wall_range had it: the surface's normal, the lever arm.
+        const typename frames::wall g = frames::wall::with_lever(term.normal, term.lever);
         const auto dv = p.v[c.p] - wall.velocity;
         f -= g.along_normal(term.cn * g.normal_part(dv));
         if constexpr (M::tangential) f -= g.along_shear(term.cs * g.shear_part(dv, p.omega(c.p)));

@@ -142,21 +142,22 @@ struct contact_pair {
 };
 
 /// @brief A particle of radius r on a platen: the contact point is on the platen's surface, at
-/// l = r - delta from the centre; n is the platen's normal (into the specimen).
+/// l = r - delta from the centre; n is the surface's normal there (into the specimen), which on
+/// a curved jaw turns with the particle's place (boundary::basic_platen::normal_at).
 struct wall_pair {
-  vec2 n, t;        ///< the platen's normal, tangent perp(n)
+  vec2 n, t;        ///< the surface's normal at the contact, tangent perp(n)
   double delta, l;  ///< overlap r - distance, lever arm
 
-  static wall_pair at(const boundary::platen& wall, double r, double overlap) {
-    return {wall.normal, perp(wall.normal), overlap, r - overlap};
+  /// @brief The frame of a particle at x with overlap `overlap` (the stable step's floor on it).
+  static wall_pair at(const boundary::platen& wall, const vec2& x, double r, double overlap) {
+    const vec2 n = wall.normal_at(x);
+    return {n, perp(n), overlap, r - overlap};
   }
   static wall_pair at(const boundary::platen& wall, const vec2& x, double r) {
-    return at(wall, r, r - wall.distance(x));
+    return at(wall, x, r, r - wall.distance(x));
   }
-  /// @brief The frame of a contact on `wall` whose lever arm is l (its overlap not kept).
-  static wall_pair with_lever(const boundary::platen& wall, double l) {
-    return {wall.normal, perp(wall.normal), 0.0, l};
-  }
+  /// @brief The frame of a contact whose normal is n and lever arm l (its overlap not kept).
+  static wall_pair with_lever(const vec2& n, double l) { return {n, perp(n), 0.0, l}; }
   bool touching() const { return delta > 0; }
 
   /// @brief The tangential rate relative to the platen moving at `wall_velocity`.

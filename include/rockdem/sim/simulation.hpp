@@ -95,6 +95,7 @@ struct scratch {
   struct wall_term {
     using vector = typename M::space::vector;
     vector spring = zero_of<vector>();  ///< spring force on the particle, N/m
+    vector normal = zero_of<vector>();  ///< the surface's normal at the contact
     double cn = 0, cs = 0, lever = 0;   ///< dashpot coefficients, contact lever
     bool touching = false;
   };

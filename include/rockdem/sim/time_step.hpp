@@ -100,7 +100,7 @@ void for_each_term(const simulation<M>& sim, bool damping, Visit&& visit) {
     for (const auto& c : st.wall_contacts) {
       const auto& wall = st.walls[c.wall];
       const typename frames::wall g = frames::wall::at(
-          wall, p.r[c.p], std::max(p.r[c.p] - wall.distance(p.x[c.p]), 1e-3 * p.r[c.p]));
+          wall, p.x[c.p], p.r[c.p], std::max(p.r[c.p] - wall.distance(p.x[c.p]), 1e-3 * p.r[c.p]));
       double k = law.wall_tangent_stiffness(c.s, g.delta);
       if (damping) k = sim.law.damper.coefficient(2.0 * p.mass(c.p), k);
       visit(c.p, c.p, g.normal_jacobian(), k);
