@@ -47,12 +47,13 @@ struct parameters {
   double max_axial_strain = 0.01;
   std::string bond_tension = "paper";  // or "fibre": bond::timoshenko_beam_fibre
   double bond_shear_friction = 0;      // > 0: bond::timoshenko_beam_coulomb
+  double jaw_radius_ratio = 0;         // > 1: curved jaws of this radius over D / 2 (ISRM: 1.5)
 };
 
 io::options make_options(parameters& p) {
   io::options o("paper_brazilian",
                 "Brazilian test of Shimizu et al. (2010): a bonded disk split between two flat "
-                "platens; sigma_t = 2 F_peak / (pi D).");
+                "platens (or curved jaws); sigma_t = 2 F_peak / (pi D).");
   p.model.add_to(o, false, true);
   o.text("out", p.out, "output directory")
       .run_setting()
@@ -71,7 +72,10 @@ io::options make_options(parameters& p) {
       .real("bond_shear_friction", p.bond_shear_friction, 0, 10,
             "mu of a Coulomb shear strength tau_c + mu max(sigma, 0), sigma compressive "
             "(bond::timoshenko_beam_coulomb, a variant; over --bond_tension's tension, paper or "
-            "fibre); 0: the paper's tau_c");
+            "fibre); 0: the paper's tau_c")
+      .real("jaw_radius_ratio", p.jaw_radius_ratio, 0, 1000,
+            "0: the paper's flat platens; above 1: curved jaws whose radius is this times the "
+            "disk's, concave towards it (the ISRM suggested method's jaws: 1.5)");
   return o;
 }
 
@@ -134,7 +138,13 @@ int run_with(parameters& p, const laws<M>& law) {
                pk.stats.porosity, pk.stats.mean_coordination);
 
   const settings cfg = p.model.make_settings();
-  const boundary::platen steel = p.model.make_platen();
+  boundary::platen steel = p.model.make_platen();
+  if (p.jaw_radius_ratio > 0) {
+    if (!(p.jaw_radius_ratio > 1))
+      throw parameter_error("jaw_radius_ratio = " + io::format_number(p.jaw_radius_ratio) +
+                            " is outside the allowed range: 0 (flat platens) or (1, 1000]");
+    steel.curvature = 1.0 / (p.jaw_radius_ratio * 0.5 * D);
+  }
 
   auto test = lab::make_brazilian_test<M>(pk.packing, D, law, cfg, steel,
                                           static_cast<std::uint64_t>(p.record_every));
