@@ -1017,7 +1017,10 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "every ratio and x5.13 from ratio 10 to 1 (the paper's x5.06), 6-12% below the "
              "paper's strengths, but the same laws give a UCS of 56-70 MPa at ratio 10 and "
              "287-304 MPa at ratio 1 (`fall_study --mode axial`, 2,000 disks) where the paper's "
-             "cases all have 195 MPa");
+             "cases all have 195 MPa; between the ISRM's curved jaws (`--jaw_radius_ratio "
+             "1.5`, Table 4's own parameters, seeds 1-5) ratio 1 rises by 17% to 0.258 sigma_c, "
+             "3.7% below the paper's, with as many shear cracks under the jaws, while ratios 10 "
+             "and 5 stay at 0.44 sigma_c: x2.99 from ratio 10 to 1 (flat platens x2.64)");
   }
   diff_row("radial control: post-peak crack energy in the best band", "no band",
            f(b.band.fraction, 2) + " (even spread: " + f(b.band.uniform_fraction, 2) + ")", "-",
