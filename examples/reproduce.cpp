@@ -937,9 +937,16 @@ std::string document(const parameters& p, const results& r, const std::string& c
                          : "the calibration did not meet its targets (above)");
   diff_row("UCS under radial control, against axial", pct(T3.ucs_radial, T3.ucs_axial, 1),
            pct(b.res.ucs, a.res.ucs, 1), "-",
-           "the control's interval (" + std::to_string(b.interval) +
-               " steps; the paper: 20,000 of its smaller steps) and its radial strain rate",
-           "untested");
+           "one specimen's scatter, not the control: on one packing the UCS moves by up to "
+           "4.5% with any change to its run, and over 5 packings the two controls agree within "
+           "about 2%",
+           "[accuracy-cost.md](accuracy-cost.md#radial-against-axial-control-the-calibrated-"
+           "models-ucs), `scripts/control_ucs_study.sh` (the calibrated parameters, the paper's "
+           "size, seeds 1-5): radial against axial control -0.2% on the mean at 0.1 /s against "
+           "0.1 m/s (seed sd 1.9%), -0.9% at half the rates (1.4%); on seed 1 E_p 0.1 GPa "
+           "either side moves the axial UCS by +2.8%, and the rollback's interval (2500, "
+           "10,000, 20,000 steps) and rate (0.1-0.025 /s) give 191.3-199.9 MPa without a trend "
+           "the other seeds confirm");
   {
     std::size_t followed = b.class_II() && !b.lost ? 1 : 0;
     for (const auto& c : r.cases) followed += c.radial.class_II() && !c.radial.lost;
