@@ -13,7 +13,10 @@
 //                 random (the same disks: a disk may be left with fewer than three bonds, or
 //                 none);
 //   ratio_K       the default bonding on a packing with r_max / r_min = K (1.5, 3) in place of
-//                 the paper's 2, radii scaled to keep about --particles disks.
+//                 the paper's 2, radii scaled to keep about --particles disks;
+//   D_25          the default bonds less the 25% whose direction is nearest to D: vertical (the
+//                 loading axis), horizontal or diagonal (45 degrees): remove_25's coordination
+//                 on another arrangement of the bonds.
 // Each variant runs on packing seeds 1 .. --seeds, one run at a time on one thread (--threads).
 //
 // Outputs in --out DIR: coordination.csv (variant, seed, particles, bonds, coordination,
@@ -38,6 +41,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -65,7 +69,7 @@ io::options make_options(parameters& p) {
   io::options o("coordination_study",
                 "E / E_p and nu of the paper's compression test (axial control) against the mean "
                 "coordination, for packings bonded at larger tolerances, with bonds removed at "
-                "random, or with another range of radii.");
+                "random or by direction, or with another range of radii.");
   o.text("out", p.out, "output directory").run_setting();
   p.model.add_to(o);
   o.real("platen_velocity", p.platen_velocity, 0, 100, "axial control platen speed, m/s", true)
@@ -80,13 +84,42 @@ struct variant {
   double tolerance_r_min = 0;  // contact_tolerance / r_min; 0: the packer's default
   double removed = 0;          // fraction of the bonds removed
   double ratio = 2;            // r_max / r_min
+  double direction = NAN;      // degrees from the horizontal: remove the bonds nearest to it
 };
 
 std::vector<variant> variants() {
-  return {{"default", 0, 0, 2},      {"tol_0.01", 0.01, 0, 2},  {"tol_0.03", 0.03, 0, 2},
-          {"tol_0.1", 0.1, 0, 2},    {"remove_5", 0, 0.05, 2},  {"remove_10", 0, 0.10, 2},
-          {"remove_20", 0, 0.20, 2}, {"remove_25", 0, 0.25, 2}, {"remove_30", 0, 0.30, 2},
-          {"remove_40", 0, 0.40, 2}, {"ratio_1.5", 0, 0, 1.5},  {"ratio_3", 0, 0, 3}};
+  return {{"default", 0, 0, 2},
+          {"tol_0.01", 0.01, 0, 2},
+          {"tol_0.03", 0.03, 0, 2},
+          {"tol_0.1", 0.1, 0, 2},
+          {"remove_5", 0, 0.05, 2},
+          {"remove_10", 0, 0.10, 2},
+          {"remove_20", 0, 0.20, 2},
+          {"remove_25", 0, 0.25, 2},
+          {"remove_30", 0, 0.30, 2},
+          {"remove_40", 0, 0.40, 2},
+          {"ratio_1.5", 0, 0, 1.5},
+          {"ratio_3", 0, 0, 3},
+          {"vertical_25", 0, 0.25, 2, 90},
+          {"horizontal_25", 0, 0.25, 2, 0},
+          {"diagonal_25", 0, 0.25, 2, 45}};
+}
+
+// Remove round(fraction x bonds) of the bonds, those whose direction (0-90 degrees from the
+// horizontal) lies nearest to `degrees`; ties keep the packing's order.
+void remove_bonds_near(specimen::packing& pk, double fraction, double degrees) {
+  auto& b = pk.bonds;
+  const auto drop =
+      static_cast<std::size_t>(std::llround(fraction * static_cast<double>(b.size())));
+  const auto off = [&](const std::pair<index_t, index_t>& bd) {
+    const double dx = std::abs(pk.x[bd.second] - pk.x[bd.first]);
+    const double dy = std::abs(pk.y[bd.second] - pk.y[bd.first]);
+    return std::abs(std::atan2(dy, dx) * 180.0 / std::numbers::pi - degrees);
+  };
+  std::stable_sort(b.begin(), b.end(),
+                   [&](const auto& l, const auto& r) { return off(l) < off(r); });
+  b.erase(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(drop));
+  std::sort(b.begin(), b.end());
 }
 
 struct row {
@@ -108,7 +141,10 @@ row run_one(const parameters& p, const variant& v, std::uint64_t seed) {
   if (v.tolerance_r_min > 0) pp.contact_tolerance = v.tolerance_r_min * r_min;
   specimen::packing pk = specimen::pack(specimen::rectangle{so.width, so.height}, pp);
   lab::apply_particle_order(pk, so.order);
-  specimen::remove_bonds(pk, v.removed, seed);
+  if (std::isnan(v.direction))
+    specimen::remove_bonds(pk, v.removed, seed);
+  else
+    remove_bonds_near(pk, v.removed, v.direction);
   const specimen::packing_stats st = specimen::stats(pk);
 
   row out;
@@ -169,11 +205,15 @@ std::string figure(const std::vector<row>& rows, double nu_p) {
   io::xy_series n{"nu, every touching pair bonded", {}, {}, "#d62728", false, true};
   io::xy_series er{"E / E_p, bonds removed at random", {}, {}, "#17becf", false, true};
   io::xy_series nr{"nu, bonds removed at random", {}, {}, "#ff7f0e", false, true};
+  io::xy_series ed{"E / E_p, bonds removed by direction", {}, {}, "#2ca02c", false, true};
+  io::xy_series nd{"nu, bonds removed by direction", {}, {}, "#9467bd", false, true};
   double lo = 6, hi = 6;
   for (const row& r : rows) {
     const bool removed = r.variant.starts_with("remove_");
-    io::xy_series& se = removed ? er : e;
-    io::xy_series& sn = removed ? nr : n;
+    const bool directed =
+        r.variant == "vertical_25" || r.variant == "horizontal_25" || r.variant == "diagonal_25";
+    io::xy_series& se = directed ? ed : removed ? er : e;
+    io::xy_series& sn = directed ? nd : removed ? nr : n;
     se.x.insert(se.x.end(), {r.coordination, gap});
     se.y.insert(se.y.end(), {r.E_over_Ep, gap});
     sn.x.insert(sn.x.end(), {r.coordination, gap});
@@ -197,7 +237,7 @@ std::string figure(const std::vector<row>& rows, double nu_p) {
   io::xy_plot plot{"Table 2 parameters: E / E_p and nu against mean coordination",
                    "Mean coordination (2 bonds / particles)", "E / E_p  and  nu"};
   plot.height = 600;  // room for the legend above the points
-  return io::xy_svg({e, er, n, nr, pe, pn, lattice}, plot);
+  return io::xy_svg({e, er, ed, n, nr, nd, pe, pn, lattice}, plot);
 }
 
 int run(const parameters& p) {

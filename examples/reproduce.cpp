@@ -905,7 +905,11 @@ std::string document(const parameters& p, const results& r, const std::string& c
            (r.t2_axial.nu() >= T3.nu_axial ? "+" : "") + f(r.t2_axial.nu() - T3.nu_axial, 3),
            "the arrangement of the bonds, not their number",
            "the number: the packing with coordination 3.5 gives nu 0.395 "
-           "([packing-study.md](packing-study.md)); the arrangement: untested");
+           "([packing-study.md](packing-study.md)); the arrangement: at that coordination, "
+           "removing the quarter of the bonds nearest the vertical, the diagonal or the "
+           "horizontal instead of a random quarter gives nu 0.270, 0.222 or 0.624 (random "
+           "0.395) and E / E_p 0.353, 0.490 or 0.590 (0.450; 2,000 disks, seeds 1-3, "
+           "`coordination_study`); none gives Table 3's E, nu and UCS together");
   diff_row("Brazilian strength with Table 2's parameters (MPa)", f(T3.brazilian, 2),
            f(r.t2_brazilian / 1e6, 2), pct(r.t2_brazilian, T3.brazilian * 1e6), "as E: the packing",
            "a quarter of the bonds removed at random (`paper_brazilian --removed_bonds 0.25`, "
