@@ -22,6 +22,7 @@
 #include <rockdem/io/vtk.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
 #include <rockdem/lab/summary.hpp>
+#include <rockdem/measure/localisation.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -244,6 +245,21 @@ int run(parameters& p, const io::run_checkpoint* resume, observer_state st) {
   j["rerun_steps"] = test.rig.rerun_steps;
   j["max_tracking_error"] = o.tracking_error;
   lab::summarize_cracks(j, test.sim.st.log, curve[res.peak].step);
+  {
+    // Shear localisation of the post-peak cracks, in a band of a fifth of the width (as
+    // `reproduce` measures Fig 10 and 12).
+    const double w = 0.2 * test.rig.width;
+    const measure::band_measure b = measure::crack_band(
+        test.sim.st.log.cracks, curve[res.peak].step, test.rig.width, test.rig.height, w);
+    io::json& band = j["post_peak_band"];
+    band["band_width_m"] = w;
+    band["cracks"] = b.cracks;
+    band["energy_J"] = b.energy;
+    band["fraction"] = b.fraction;
+    band["two_bands_fraction"] = b.two_bands;
+    band["uniform_fraction"] = b.uniform_fraction;
+    band["angle_deg"] = b.angle_deg;
+  }
   j["peak_step"] = curve[res.peak].step;
   j["checkpoints_written"] = o.checkpoints;
   j["resumed_from_step"] = o.resumed_from_step;

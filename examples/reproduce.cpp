@@ -20,6 +20,7 @@
 #include <rockdem/lab/calibration.hpp>
 #include <rockdem/lab/paper_ucs.hpp>
 #include <rockdem/lab/tension.hpp>
+#include <rockdem/measure/localisation.hpp>
 
 #include <algorithm>
 #include <array>
@@ -161,100 +162,9 @@ double now_s() {
 }
 void say(const std::string& s) { std::fprintf(stderr, "[%6.0f s] %s\n", now_s(), s.c_str()); }
 
-// ---- shear localisation -------------------------------------------------------------------------
+// ---- shear localisation (measure/localisation.hpp) ----------------------------------------------
 
-/// @brief The straight band of width `w` that holds the largest share of the crack energy after
-/// step `after`, over all inclinations (1 degree apart) and offsets; and, for comparison, the
-/// largest share of the specimen's area any such band covers (what cracks spread evenly would
-/// give).
-struct band_measure {
-  double fraction = 0;          ///< share of the post-peak crack energy in the best band
-  double two_bands = 0;         ///< ... in the best band and the best one of the rest together
-  double uniform_fraction = 0;  ///< largest share of the area in a band of the same width
-  double angle_deg = 0;         ///< inclination of the band to the horizontal
-  double energy = 0;            ///< post-peak crack energy, J/m
-  std::size_t cracks = 0;       ///< post-peak cracks
-  bool band() const { return fraction >= 0.5; }
-};
-
-double best_window(std::vector<std::pair<double, double>>& d, double w) {
-  std::sort(d.begin(), d.end());
-  double best = 0, sum = 0;
-  std::size_t lo = 0;
-  for (std::size_t hi = 0; hi < d.size(); ++hi) {
-    sum += d[hi].second;
-    while (d[hi].first - d[lo].first > w) sum -= d[lo++].second;
-    best = std::max(best, sum);
-  }
-  return best;
-}
-
-// The best band of the cracks `post` (energy share of `total`) and its angle.
-std::pair<double, int> best_band(const std::vector<const bond::crack*>& post, double total,
-                                 double w) {
-  std::vector<std::pair<double, double>> d;
-  std::pair<double, int> best{0, 0};
-  if (total <= 0) return best;
-  for (int a = 0; a < 180; ++a) {
-    const double phi = a * std::numbers::pi / 180;
-    const vec2 n(-std::sin(phi), std::cos(phi));  // normal of a line inclined by phi
-    d.clear();
-    for (const auto* c : post) d.emplace_back(n.dot(c->position), c->energy);
-    const double e = best_window(d, w) / total;
-    if (e > best.first) best = {e, a};
-  }
-  return best;
-}
-
-band_measure localisation(const std::vector<bond::crack>& cracks, std::uint64_t after, double width,
-                          double height, double w) {
-  band_measure m;
-  std::vector<const bond::crack*> post;
-  for (const auto& c : cracks)
-    if (c.step > after && std::isfinite(c.energy)) post.push_back(&c), m.energy += c.energy;
-  m.cracks = post.size();
-  // Evenly spread: a grid of points over the specimen, 4 per band width across.
-  std::vector<vec2> grid;
-  const double h = w / 4;
-  for (double y = h / 2; y < height; y += h)
-    for (double x = h / 2; x < width; x += h) grid.emplace_back(x, y);
-  std::vector<std::pair<double, double>> d;
-  for (int a = 0; a < 180; ++a) {
-    const double phi = a * std::numbers::pi / 180;
-    const vec2 n(-std::sin(phi), std::cos(phi));
-    d.clear();
-    for (const auto& g : grid) d.emplace_back(n.dot(g), 1.0);
-    m.uniform_fraction =
-        std::max(m.uniform_fraction, best_window(d, w) / static_cast<double>(grid.size()));
-  }
-  const auto [f1, a1] = best_band(post, m.energy, w);
-  m.fraction = f1;
-  m.angle_deg = a1;
-  // The second band: the best one among the cracks outside the first (conjugate bands, or two
-  // splitting fractures, hold their energy in two bands rather than one).
-  if (m.energy > 0) {
-    const double phi = a1 * std::numbers::pi / 180;
-    const vec2 n(-std::sin(phi), std::cos(phi));
-    d.clear();
-    for (const auto* c : post) d.emplace_back(n.dot(c->position), c->energy);
-    std::sort(d.begin(), d.end());
-    // The window of the first band again (its lower edge), to leave its cracks out.
-    double best = -1, sum = 0, lo_edge = 0;
-    std::size_t lo = 0;
-    for (std::size_t hi = 0; hi < d.size(); ++hi) {
-      sum += d[hi].second;
-      while (d[hi].first - d[lo].first > w) sum -= d[lo++].second;
-      if (sum > best) best = sum, lo_edge = d[lo].first;
-    }
-    std::vector<const bond::crack*> rest;
-    for (const auto* c : post) {
-      const double t = n.dot(c->position);
-      if (t < lo_edge || t > lo_edge + w) rest.push_back(c);
-    }
-    m.two_bands = m.fraction + best_band(rest, m.energy, w).first;
-  }
-  return m;
-}
+using measure::band_measure;
 
 // ---- one test of each kind ----------------------------------------------------------------------
 
@@ -319,7 +229,7 @@ ucs_run run_ucs_once(const lab::paper_parameters& p, const std::string& control,
   u.r_min = o.specimen.r_min;
   u.r_max = o.specimen.r_max;
   u.max_velocity = max_velocity;
-  u.band = localisation(u.cracks, u.peak_step(), u.width, u.height, band_width * u.width);
+  u.band = measure::crack_band(u.cracks, u.peak_step(), u.width, u.height, band_width * u.width);
   return u;
 }
 
