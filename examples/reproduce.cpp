@@ -948,7 +948,13 @@ std::string document(const parameters& p, const results& r, const std::string& c
            "the post-peak branch is not followed (the row above), so the cracks release their "
            "energy as under axial control (" +
                f(a.band.fraction, 2) + " in the best band)",
-           "untested");
+           "[accuracy-cost.md](accuracy-cost.md#radial-against-axial-control-shear-localisation-"
+           "after-the-peak), `scripts/band_study.sh` (the calibrated parameters, the paper's "
+           "size, seeds 1-5, "
+           "`post_peak_band` of `paper_ucs`): 0.58 (sd 0.04) in the best band under axial "
+           "control, 0.60 (0.07) under radial, +0.02 (0.09) packing by packing, every radial "
+           "run failed beyond control; whether a followed branch would spread the cracks is "
+           "untested, since no control follows one");
   if (!r.seed_runs.empty()) {
     const lab::macro_statistics st = lab::statistics(r.seed_runs);
     diff_row(

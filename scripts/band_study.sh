@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Shear localisation of the post-peak cracks under axial and under radial control (paper_ucs at
 # the paper's size, 9,457 disks asked, the calibrated Case 1 parameters of docs/reproduction.md,
-# packing seeds 1-5, each run to half the peak after it): docs/reproduction.md, the differences
-# table's row on the post-peak crack energy. Prints one table of the runs (summary.json's
+# packing seeds 1-5, each run to half the peak after it): docs/accuracy-cost.md, "Radial against
+# axial control: shear localisation after the peak". Prints one table of the runs (summary.json's
 # post_peak_band: the share of the post-peak crack energy in the best band a fifth of the width
-# wide) and the paired differences. About 15 minutes on 2 cores.
+# wide) and the paired differences. About 7 minutes on 2 cores.
 #
 #   bash scripts/band_study.sh [OUT]   (OUT: default out/band_study)
 #
