@@ -102,20 +102,24 @@ struct compression_test {
 /// particle, y_i +- (R - sqrt((R - r_i)^2 - (x_i - xc)^2)).
 inline double touching_height(const specimen::packing& pk, const boundary::platen& platen,
                               double xc, double side) {
+  if (!platen.flat()) {
+    // The circle must hold every particle across the axis: R >= r_i + |x_i - xc|.
+    double need = 0;
+    for (std::size_t i = 0; i < pk.r.size(); ++i)
+      need = std::max(need, pk.r[i] + std::abs(pk.x[i] - xc));
+    if (!(platen.curvature <= 1.0 / need))
+      detail::throw_range("platen.curvature (1/m, a jaw of radius " +
+                              detail::format_value(1.0 / platen.curvature) +
+                              " m across a specimen " + detail::format_value(2 * need) + " m wide)",
+                          platen.curvature, "[0, " + detail::format_value(1.0 / need) + "]");
+  }
   double h = -side * INFINITY;
   for (std::size_t i = 0; i < pk.r.size(); ++i) {
     double reach = pk.r[i];
     if (!platen.flat()) {
       const double R = 1.0 / platen.curvature;
       const double dx = pk.x[i] - xc;
-      const double q = (R - pk.r[i]) * (R - pk.r[i]) - dx * dx;
-      if (!(q >= 0))
-        throw parameter_error("platen.curvature " + detail::format_value(platen.curvature) +
-                              " 1/m is outside the allowed range: its radius " +
-                              detail::format_value(R) + " m must hold particle " +
-                              std::to_string(i) + ", " + detail::format_value(std::abs(dx)) +
-                              " m from the loading axis");
-      reach = R - std::sqrt(q);
+      reach = R - std::sqrt(std::max(0.0, (R - pk.r[i]) * (R - pk.r[i]) - dx * dx));
     }
     const double y = pk.y[i] + side * reach;
     h = side > 0 ? std::max(h, y) : std::min(h, y);
