@@ -94,8 +94,12 @@ inline band_measure crack_band(const std::vector<bond::crack>& cracks, std::uint
   m.cracks = post.size();
   std::vector<vec2> grid;
   const double h = band_width / 4;
-  for (double y = h / 2; y < height; y += h)
-    for (double x = h / 2; x < width; x += h) grid.emplace_back(x, y);
+  const auto points = [h](double length) {
+    return static_cast<std::size_t>(std::ceil(length / h - 0.5));
+  };
+  for (std::size_t i = 0; i < points(height); ++i)
+    for (std::size_t j = 0; j < points(width); ++j)
+      grid.emplace_back((static_cast<double>(j) + 0.5) * h, (static_cast<double>(i) + 0.5) * h);
   std::vector<std::pair<double, double>> d;
   for (int a = 0; a < 180; ++a) {
     const vec2 n = detail::band_normal(a);
