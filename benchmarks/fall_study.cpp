@@ -52,9 +52,11 @@
 // peak, as laboratories do). --mode switch --switch_to ae hands the platen at the hold, after
 // --switch_after steps held still, to paper_ucs's AE-energy servo (--loading_ae_rate,
 // --loading_servo_time, --servo_interval): whether a feedback that rises with the breaks holds the
-// fall where the specimen stands past its peak. --bond_breakage_delay T makes every bond break
-// only once it has spent T seconds over its strength (bond::delayed_breakage over the paper's
-// bond), in every mode: whether cracks that wait for the platen let a control follow the fall.
+// fall where the specimen stands past its peak; --switch_to ae_rollback puts the same AE energy
+// on the paper's rollback (trials from a checkpoint instead of a servo's continuous updates).
+// --bond_breakage_delay T makes every bond break only once it has spent T seconds over its
+// strength (bond::delayed_breakage over the paper's bond), in every mode: whether cracks that
+// wait for the platen let a control follow the fall.
 
 #include <rockdem/bond/criteria.hpp>
 #include <rockdem/bond/delayed_breakage.hpp>
@@ -218,10 +220,11 @@ io::options make_options(parameters& p) {
               "the --loading_* options (lab::run_paper_ucs), its fall as classify reads it; "
               "switch: the control --switch_to from the hold on; axial: the axial run alone, "
               "its UCS, E and nu (section 3.1's secants)");
-  o.choice("switch_to", p.switch_to, {"radial", "ae", "okubo"},
+  o.choice("switch_to", p.switch_to, {"radial", "ae", "okubo", "ae_rollback"},
            "--mode switch: radial (the rollback, --loading_* options), okubo (the rollback on "
-           "Okubo's variable, as --feedback okubo) or ae (the AE-energy servo of paper_ucs "
-           "--control ae at --loading_ae_rate)");
+           "Okubo's variable, as --feedback okubo), ae (the AE-energy servo of paper_ucs "
+           "--control ae at --loading_ae_rate) or ae_rollback (the paper's rollback on the "
+           "cumulative AE energy, its target rising at --loading_ae_rate)");
   o.real("loading_radial_strain_rate", p.loading.radial_strain_rate, 0, 1e3,
          "--mode control: target radial strain rate, 1/s", true)
       .integer("loading_interval", p.loading.interval, 0, 100'000'000,
@@ -563,6 +566,11 @@ int run_model(const parameters& p, const laws<M>& law) {
       return 0;
     };
     if (p.switch_to == "okubo") return run_switch(okubo_rollback(p, so.height, sim.dt));
+    if (p.switch_to == "ae_rollback") {
+      auto c = lab::radial_rollback(p.loading, p.model, so.height, sim.dt, control::ae_energy{});
+      c.rate = p.loading.ae_rate;
+      return run_switch(c);
+    }
     return run_switch(lab::radial_rollback(p.loading, p.model, so.height, sim.dt));
   }
   rig.set_platen_velocity(sim, p.hold_velocity);

@@ -902,7 +902,11 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "whatever the ramp, within 0.8-11 transits of the height; with bonds that break "
              "after 20-100 us over their strength (`--bond_breakage_delay`) the held specimen "
              "falls by itself over 16-37 transits and unloading slows its cracking, but no "
-             "control follows the fall and the peak rises by 4-8%");
+             "control follows the fall and the peak rises by 4-8%; the paper's rollback on the "
+             "AE energy (`--switch_to ae_rollback`, ramps of 30-1,000 kJ/m/s) gets a smooth fall "
+             "within 2 intervals where its ramp lets the specimen fall, and where the ramp is slow "
+             "enough for ten intervals it unloads the specimen at up to 10 m/s or no rate holds "
+             "the energy on it");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();
