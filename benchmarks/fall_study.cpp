@@ -56,7 +56,8 @@
 // on the paper's rollback (trials from a checkpoint instead of a servo's continuous updates).
 // --bond_breakage_delay T makes every bond break only once it has spent T seconds over its
 // strength (bond::delayed_breakage over the paper's bond), in every mode: whether cracks that
-// wait for the platen let a control follow the fall.
+// wait for the platen let a control follow the fall. --ramp_steps N takes the rollback's platen
+// speed linearly from one accepted rate to the next trial's (control::rollback::ramp_steps).
 
 #include <rockdem/bond/criteria.hpp>
 #include <rockdem/bond/delayed_breakage.hpp>
@@ -116,6 +117,7 @@ struct parameters {
   std::int64_t fall_interval = 0;  // --mode control: the rollback's interval from the fall on
   double fall_fraction = 0.97;     // the fall: the stress below this x its running peak
   double fall_min_peak_MPa = 50;   // ... once that peak is above this
+  std::int64_t ramp_steps = 0;     // the rollback's control::rollback::ramp_steps
   double fall_rate_factor = 1;     // --mode control: the target's rate x this from the fall on
 };
 
@@ -207,6 +209,10 @@ io::options make_options(parameters& p) {
             "the target's rate times this (a slower rate after the peak, as laboratories do; the "
             "target goes on from where it stands)",
             true)
+      .integer("ramp_steps", p.ramp_steps, 0, 100'000'000,
+               "the rollback (--mode control, --switch_to radial|okubo|ae_rollback): steps over "
+               "which each trial's platen speed goes linearly from the last accepted one to its "
+               "own (control::rollback::ramp_steps; 0: at once, the paper's)")
       .real("loading_fall_min_peak_MPa", p.fall_min_peak_MPa, 0, 1e6,
             "--loading_fall_interval, --loading_fall_rate_factor: the running peak must be above "
             "this for a fall to count "
@@ -333,6 +339,7 @@ control::rollback<control::okubo> okubo_rollback(const parameters& p, double hei
 /// The run of --mode control with the rollback `c` on test `t`.
 template <class M, class Control>
 int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c) {
+  if constexpr (requires { c.ramp_steps; }) c.ramp_steps = static_cast<std::uint64_t>(p.ramp_steps);
   auto& r = t.rig;
   std::ostringstream trials;
   trials.precision(10);
@@ -537,6 +544,7 @@ int run_model(const parameters& p, const laws<M>& law) {
     // The paper's rollback from the hold on, on the radial strain or on Okubo's variable, its
     // target rate counted from there.
     const auto run_switch = [&](auto c) {
+      c.ramp_steps = static_cast<std::uint64_t>(p.ramp_steps);
       c.start(sim, rig);
       std::string failure;
       try {

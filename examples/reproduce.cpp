@@ -906,7 +906,10 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "AE energy (`--switch_to ae_rollback`, ramps of 30-1,000 kJ/m/s) gets a smooth fall "
              "within 2 intervals where its ramp lets the specimen fall, and where the ramp is slow "
              "enough for ten intervals it unloads the specimen at up to 10 m/s or no rate holds "
-             "the energy on it");
+             "the energy on it; with the platen's speed ramped between trials "
+             "(`--ramp_steps`), Okubo's rollback at 500-step intervals falls smoothly within "
+             "tolerance, but by unloading the specimen at up to 4.2 m/s, 1-21 bonds breaking in "
+             "the fall");
   }
   if (r.cases.size() >= 2) {
     const auto& lo = r.cases.front();

@@ -419,6 +419,35 @@ TEST_CASE("rollback: the platen never advances faster than max_advance_velocity"
   CHECK(names(message, "[-10, 0.2] m/s"));
 }
 
+TEST_CASE("rollback: ramp_steps takes the platen's speed linearly from the last accepted one") {
+  // Over an interval of L steps after an accepted speed v1, a trial at v2 with a ramp of n steps
+  // runs step k (1..n) at v1 + k / (n + 1) (v2 - v1) and the rest at v2, so the platen travels
+  // dt (n v1 + (v2 - v1) n / 2 + (L - n) v2). With no ramp the same interval travels dt L v2.
+  for (const std::uint64_t n : {std::uint64_t{0}, std::uint64_t{150}}) {
+    CAPTURE(n);
+    test_type t = make_test();
+    control::rollback<> c;
+    c.rate = 0.1;
+    c.interval = 400;
+    c.tolerance = 0.05;
+    c.initial_velocity = 0.1 * H / 0.3;
+    c.ramp_steps = n;
+    c.start(t.sim, t.rig);
+    for (int k = 0; k < 3; ++k) c.advance(t.sim, t.rig);  // the response is known from here on
+    const double v1 = t.rig.platen_velocity(t.sim);
+    const double u1 = t.rig.platen_displacement(t.sim);
+    const std::uint64_t s1 = t.sim.st.step;
+    c.advance(t.sim, t.rig);
+    const double v2 = t.rig.platen_velocity(t.sim);
+    const auto L = static_cast<double>(t.sim.st.step - s1);
+    REQUIRE(L >= static_cast<double>(n));
+    REQUIRE(v2 != v1);  // the test needs a change of speed to ramp
+    const double nd = static_cast<double>(n);
+    const double travel = t.sim.dt * (nd * v1 + (v2 - v1) * nd / 2 + (L - nd) * v2);
+    CHECK(t.rig.platen_displacement(t.sim) - u1 == doctest::Approx(travel).epsilon(1e-9));
+  }
+}
+
 namespace {
 /// The platen rate of each accepted interval of a rollback run up to `stress` (Pa), and the
 /// largest radial-strain error at an interval's end relative to the target's rise.

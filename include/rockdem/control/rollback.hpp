@@ -71,6 +71,10 @@ struct rollback {
   /// stress wave's transit of the specimen); backing off after the peak is what needs speed.
   double max_advance_velocity = std::numeric_limits<double>::infinity();
   double initial_velocity = 0.05;  ///< m/s, the first interval's first trial
+  /// Steps over which each trial's platen speed goes linearly from the last accepted interval's
+  /// to its own (0: at once, the paper's). A jump dv in the platen's speed sends a stress wave of
+  /// about rho c dv into the specimen, which the platen's force reads at once.
+  std::uint64_t ramp_steps = 0;
   /// @brief Weight m in [0, 1) of the earlier intervals in the response dy/d(displacement) that
   /// sets each interval's first trial: the response is (sum of m^k dy_k) / (sum of m^k v_k T_k)
   /// over the accepted intervals, k = 0 the latest. 0: the latest interval alone (with
@@ -187,6 +191,19 @@ private:
 
   std::uint64_t current_ = 0;  ///< length of the next interval, steps (0: `interval`)
 
+  /// `steps` steps at platen speed `v`, reached from the last accepted speed over `ramp_steps`.
+  template <class Sim, class Rig>
+  void run_trial(Sim& s, Rig& r, double v, std::uint64_t steps) const {
+    const std::uint64_t n = std::min(ramp_steps, steps);
+    for (std::uint64_t k = 1; k <= n; ++k) {
+      const double w = static_cast<double>(k) / static_cast<double>(n + 1);
+      r.set_platen_velocity(s, velocity + w * (v - velocity));
+      r.advance(s, 1);
+    }
+    r.set_platen_velocity(s, v);
+    r.advance(s, steps - n);
+  }
+
   template <class Sim, class Rig>
   bool try_interval(Sim& s, Rig& r, std::uint64_t steps, bool take_best) {
     const auto saved = snapshot(s);
@@ -206,8 +223,7 @@ private:
     bool have_prev = false;
     double best_v = v, best_f = INFINITY;
     for (int trial = 0;; ++trial) {
-      r.set_platen_velocity(s, v);
-      r.advance(s, steps);
+      run_trial(s, r, v, steps);
       const double y_end = feedback(s, r);
       const double f = y_end - goal;
       if (on_trial) on_trial(s.st.time - T, trial, v, f / scale);
@@ -230,8 +246,7 @@ private:
       if (trial + 1 >= max_reruns) {
         if (!take_best || ++misses > max_misses) return false;
         // Out of tolerance at the shortest interval: take the best rate found and go on.
-        r.set_platen_velocity(s, best_v);
-        r.advance(s, steps);
+        run_trial(s, r, best_v, steps);
         velocity = best_v;
         ++r.intervals;
         log_interval(s, r, std::abs(best_f) / scale, true);
