@@ -876,10 +876,10 @@ std::string document(const parameters& p, const results& r, const std::string& c
              "paper's rollback on its gauge, on 9 rows of edge gauges, on Okubo's variable and "
              "on the AE energy, judged at every check, or with a ramped platen speed; the AE "
              "servo; scattered, softening and delayed bonds: no run follows the fall. Held still "
-             "past its peak the paper-size specimen stands, but once bonds break in the fall "
-             "they release 0.6-1.4 MJ/m/s whatever the control asks; where a feedback holds its "
-             "tolerance through a smooth fall, the fall lasts 10-11 transits of the height, 2-3 "
-             "of the rollback's intervals; the controls that slow it do so by unloading the "
+             "past its peak the paper-size specimen of seed 1 stands, but once bonds break in the "
+             "fall they release 0.6-1.4 MJ/m/s whatever the control asks; where a feedback holds "
+             "its tolerance through a smooth fall, the fall lasts 10-11 transits of the height, "
+             "2-3 of the rollback's intervals; the controls that slow it do so by unloading the "
              "specimen");
   }
   if (r.cases.size() >= 2) {
