@@ -4,7 +4,7 @@
 # that ramps". Each run is benchmarks/fall_study.cpp --mode control --feedback okubo, a point
 # every 50 steps, with the settings of its row (every trial in <run>-trials.csv); the rows
 # without a ramp are in scripts/okubo_study.sh. Prints one table, its columns as
-# okubo_study.sh's. About 5 minutes on 2 cores.
+# okubo_study.sh's. About 3 minutes on 2 cores.
 #
 #   bash scripts/ramp_study.sh [OUT]   (OUT: default out/ramp_study)
 #
