@@ -339,7 +339,8 @@ control::rollback<control::okubo> okubo_rollback(const parameters& p, double hei
 /// The run of --mode control with the rollback `c` on test `t`.
 template <class M, class Control>
 int run_control_with(const parameters& p, lab::compression_test<M>& t, Control c) {
-  if constexpr (requires { c.ramp_steps; }) c.ramp_steps = static_cast<std::uint64_t>(p.ramp_steps);
+  if constexpr (requires { c.ramp_steps; })  // the rollback; run_control_as refuses the others
+    c.ramp_steps = static_cast<std::uint64_t>(p.ramp_steps);
   auto& r = t.rig;
   std::ostringstream trials;
   trials.precision(10);
@@ -408,9 +409,9 @@ template <class M, class Feedback>
 int run_control_as(const parameters& p, lab::compression_test<M>& t,
                    const control::rollback<Feedback>& c) {
   if (p.sliding_lookback == 0) return run_control_with(p, t, c);
-  if (p.fall_interval != 0 || p.fall_rate_factor != 1)
+  if (p.fall_interval != 0 || p.fall_rate_factor != 1 || p.ramp_steps != 0)
     throw parameter_error(
-        "loading_fall_interval and loading_fall_rate_factor apply to the rollback "
+        "loading_fall_interval, loading_fall_rate_factor and ramp_steps apply to the rollback "
         "(sliding_lookback 0)");
   control::sliding_rollback<Feedback> s;
   s.feedback = c.feedback;
